@@ -1,0 +1,3 @@
+//! # bks-benches
+//!
+//! Criterion benchmarks of accuracy and speed; the benches live in `benches/benches/`.

@@ -1,0 +1,3 @@
+//! # bks-observer-tuning
+//!
+//! The one-knob α-β-γ observer (SPEC §3).

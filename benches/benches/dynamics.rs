@@ -1,0 +1,9 @@
+//! Benchmarks: dynamics (placeholder until the crate it measures lands).
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn placeholder(c: &mut Criterion) {
+    c.bench_function("noop", |b| b.iter(|| std::hint::black_box(1.0_f64) + 1.0));
+}
+
+criterion_group!(benches, placeholder);
+criterion_main!(benches);

@@ -1,4 +1,5 @@
 //! Operator benchmarks (filled in by the operators work).
+#![allow(missing_docs)] // criterion_group! generates undocumented items; bench targets are not library API
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn placeholder(c: &mut Criterion) {

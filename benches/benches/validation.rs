@@ -1,4 +1,5 @@
 //! Benchmarks: validation (placeholder until the crate it measures lands).
+#![allow(missing_docs)] // criterion_group! generates undocumented items; bench targets are not library API
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn placeholder(c: &mut Criterion) {

@@ -1,3 +1,27 @@
 //! # bks-observer-tuning
 //!
-//! The one-knob α-β-γ observer (SPEC §3).
+//! The one-knob α-β-γ observer of the paper's section 3.3, in the reading fixed by SPEC §3.
+//!
+//! * [`Gains`] — the gains (49), (51), (52) from s ∈ (0, 1) or from the tracking index λ (50).
+//! * [`s_from_tracking_index`], [`tracking_index_from_s`] — the s ↔ λ relation, accurate for every
+//!   λ > 0; [`s_from_tracking_index_paper`] keeps the paper's (53) as a reference.
+//! * [`AbgObserver`] — the allocation-free runtime observer with a known input acceleration whose
+//!   third state is the residual (disturbance) acceleration.
+//!
+//! State vector x = [θ, ω, a] (position, velocity, acceleration), measurement y = Hx = θ,
+//! constant-acceleration transition F = [[1, T, T²/2], [0, 1, T], [0, 0, 1]], gain K of (49).
+
+#![cfg_attr(not(test), warn(clippy::unwrap_used))]
+
+pub mod error;
+pub mod gains;
+pub mod observer;
+pub mod s_lambda;
+
+pub use error::{Error, Result};
+pub use gains::Gains;
+pub use observer::AbgObserver;
+pub use s_lambda::{
+    s_from_tracking_index, s_from_tracking_index_paper, tracking_index_from_s,
+    PAPER_FORMULA_MAX_LAMBDA,
+};

@@ -1,0 +1,170 @@
+//! s ↔ λ (SPEC §3 "s from λ"): accuracy against an exact big-integer oracle, monotonicity,
+//! round trips, the paper's (53) and its loss of accuracy, typed errors.
+
+mod common;
+
+use bks_observer_tuning::{
+    s_from_tracking_index, s_from_tracking_index_paper, tracking_index_from_s, Error,
+    PAPER_FORMULA_MAX_LAMBDA,
+};
+use common::{relative_error_of_lambda, relative_error_of_s};
+use proptest::prelude::*;
+
+/// The requirement: ≤ 1e-14 relative error of s for λ ∈ [1e-12, 1e12].
+const S_REL_TOL: f64 = 1e-14;
+
+/// tracking_index_from_s does 5 correctly rounded operations (1−s exact by Sterbenz for s ≥ ½,
+/// at most one more rounding otherwise): ≤ 6 half-ulps plus the product's growth → 8ε.
+const LAMBDA_REL_TOL: f64 = 8.0 * f64::EPSILON;
+
+fn log_grid(lo_exp: f64, hi_exp: f64, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| 10f64.powf(lo_exp + (hi_exp - lo_exp) * i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+#[test]
+fn s_from_lambda_is_accurate_over_24_decades() {
+    let mut worst = (0.0f64, 0.0f64);
+    for lambda in log_grid(-12.0, 12.0, 241) {
+        let s = s_from_tracking_index(lambda).unwrap();
+        let err = relative_error_of_s(lambda, s);
+        if err > worst.0 {
+            worst = (err, lambda);
+        }
+        assert!(
+            err <= S_REL_TOL,
+            "λ = {lambda:e}: s = {s:e}, relative error {err:e}"
+        );
+    }
+    eprintln!(
+        "s_from_tracking_index: worst relative error {:e} at λ = {:e}",
+        worst.0, worst.1
+    );
+}
+
+#[test]
+fn design_point_of_the_paper() {
+    // SPEC §3: s = 0.55 ⇔ λ = 729/3410.
+    let lambda = 729.0 / 3410.0;
+    let l = tracking_index_from_s(0.55).unwrap();
+    assert!(
+        (l - lambda).abs() <= LAMBDA_REL_TOL * lambda,
+        "{l} vs {lambda}"
+    );
+    let s = s_from_tracking_index(lambda).unwrap();
+    // |dlnS/dlnλ| ≤ 1, so the rounding of 729/3410 (½ ulp) adds at most ½ ulp to s.
+    assert!((s - 0.55).abs() <= S_REL_TOL * 0.55, "{s}");
+    let p = s_from_tracking_index_paper(lambda).unwrap();
+    assert!((p - 0.55).abs() <= 1e-12, "(53) gives {p}");
+}
+
+#[test]
+fn tracking_index_from_s_is_accurate() {
+    for i in 1..1000 {
+        let s = i as f64 / 1000.0;
+        let l = tracking_index_from_s(s).unwrap();
+        let err = relative_error_of_lambda(s, l);
+        assert!(err <= LAMBDA_REL_TOL, "s = {s}: relative error {err:e}");
+    }
+}
+
+#[test]
+fn bad_inputs_are_typed_errors() {
+    for l in [0.0, -1.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        match s_from_tracking_index(l) {
+            Err(Error::TrackingIndex { value }) => {
+                assert!(value.to_bits() == l.to_bits() || (value.is_nan() && l.is_nan()))
+            }
+            other => panic!("λ = {l}: {other:?}"),
+        }
+        assert!(matches!(
+            s_from_tracking_index_paper(l),
+            Err(Error::TrackingIndex { .. })
+        ));
+    }
+    for s in [0.0, 1.0, -0.5, 1.5, f64::NAN, f64::INFINITY] {
+        assert!(
+            matches!(tracking_index_from_s(s), Err(Error::S { .. })),
+            "s = {s}"
+        );
+    }
+    let too_big = PAPER_FORMULA_MAX_LAMBDA * (1.0 + 1e-12);
+    assert!(matches!(
+        s_from_tracking_index_paper(too_big),
+        Err(Error::ReferenceFormulaRange { .. })
+    ));
+    // The message names the parameter, the value and the range.
+    let msg = s_from_tracking_index(-2.0).unwrap_err().to_string();
+    assert!(
+        msg.contains("tracking_index") && msg.contains("-2") && msg.contains("> 0"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn paper_max_lambda_is_12_sqrt_3() {
+    let m = 12.0 * 3.0_f64.sqrt();
+    assert!((PAPER_FORMULA_MAX_LAMBDA - m).abs() <= 2.0 * f64::EPSILON * m);
+}
+
+/// (53) is Cardano's formula: in its range it agrees with the stable solver where it is
+/// well-conditioned, and loses accuracy as λ → 0 (SPEC §3). The error bound derived in the docs of
+/// `s_from_tracking_index_paper` is ~ c·ε/λ^{2/3}; check the measured error stays below it with
+/// c = 64 and that it really degrades (so the documented loss is not imaginary).
+#[test]
+fn paper_formula_loses_accuracy_at_small_lambda() {
+    let mut table = Vec::new();
+    for lambda in log_grid(-12.0, PAPER_FORMULA_MAX_LAMBDA.log10(), 131) {
+        let lambda = lambda.min(PAPER_FORMULA_MAX_LAMBDA);
+        let p = s_from_tracking_index_paper(lambda).unwrap();
+        let err = relative_error_of_s(lambda, p);
+        let bound = 64.0 * f64::EPSILON * (1.0 + lambda.powf(-2.0 / 3.0));
+        table.push((lambda, err));
+        assert!(
+            err <= bound,
+            "λ = {lambda:e}: (53) error {err:e} above its bound {bound:e}"
+        );
+    }
+    for (l, e) in table.iter().step_by(10) {
+        eprintln!("(53): λ = {l:9.3e}  relative error of s = {e:9.3e}");
+    }
+    let small = table
+        .iter()
+        .filter(|(l, _)| *l < 1e-9)
+        .map(|t| t.1)
+        .fold(0.0, f64::max);
+    assert!(
+        small > 1e-10,
+        "expected (53) to lose digits below λ = 1e-9, worst {small:e}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn s_decreases_in_lambda(a in -12.0f64..12.0, d in 1e-6f64..3.0) {
+        let (l1, l2) = (10f64.powf(a), 10f64.powf(a + d));
+        let (s1, s2) = (s_from_tracking_index(l1).unwrap(), s_from_tracking_index(l2).unwrap());
+        // |dln s/dln λ| ≥ κ_min > 0 on every compact range, and the gap d ≥ 1e-6 in log10 λ
+        // exceeds 2·S_REL_TOL/κ_min ≈ 2e-14/1e-4 at λ = 1e-12 (κ ≈ λ^{1/3}/3 there): strict.
+        prop_assert!(s1 > s2, "s({l1:e}) = {s1} ≤ s({l2:e}) = {s2}");
+        prop_assert!(s1 > 0.0 && s1 < 1.0 && s2 > 0.0 && s2 < 1.0);
+    }
+
+    #[test]
+    fn s_of_lambda_of_s_is_s(s in 1e-6f64..0.999_999) {
+        let l = tracking_index_from_s(s).unwrap();
+        let back = s_from_tracking_index(l).unwrap();
+        // Conditioning |dln s/dln λ| ≤ 1: LAMBDA_REL_TOL on λ moves s by at most that much.
+        prop_assert!((back - s).abs() <= (S_REL_TOL + LAMBDA_REL_TOL) * s, "{s} -> {l} -> {back}");
+    }
+
+    #[test]
+    fn s_from_lambda_matches_exact_oracle(a in -12.0f64..12.0) {
+        let l = 10f64.powf(a);
+        let s = s_from_tracking_index(l).unwrap();
+        prop_assert!(relative_error_of_s(l, s) <= S_REL_TOL);
+    }
+}

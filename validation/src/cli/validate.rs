@@ -1,14 +1,79 @@
-//! `bks validate` (DESIGN §3). Not implemented yet.
+//! `bks validate [--out DIR] [--quick] [--json]` (DESIGN §3): runs the whole validation suite
+//! and writes DIR/summary.json (claims [{id, verdict, evidence, …}], metrics, timings),
+//! report.md, index.html, the SVG figures and the CSV signals. The directory appears atomically
+//! (see `bks_validation::report`); nothing is written if the suite fails.
+
+use crate::montecarlo::Progress;
+use crate::suite::{self, SuiteConfig};
+use anyhow::{bail, Context, Result};
+use std::path::PathBuf;
+use std::time::Instant;
 
 /// Arguments of `bks validate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Print exactly one JSON object on stdout.
+    /// Directory to write the report into (replaced as a whole).
+    #[arg(long, value_name = "DIR", default_value = "target/bks-report")]
+    pub out: PathBuf,
+    /// Shorter horizons and fewer seeds (a smoke run of every experiment).
+    #[arg(long)]
+    pub quick: bool,
+    /// Monte Carlo seeds for the robustness runs (default: 50, or 8 with --quick).
+    #[arg(long, value_name = "N")]
+    pub seeds: Option<usize>,
+    /// Print exactly one JSON object on stdout (the summary, plus `out` and `wall_time_s`).
     #[arg(long)]
     pub json: bool,
 }
 
 /// Runs `bks validate`.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`bks validate` is not implemented yet")
+pub fn run(args: &Args) -> Result<()> {
+    let start = Instant::now();
+    if args.out.as_os_str().is_empty() {
+        bail!("--out: empty path; allowed: a directory path");
+    }
+    let mut cfg = SuiteConfig::new(args.quick);
+    if let Some(n) = args.seeds {
+        if n == 0 {
+            bail!("--seeds: 0; allowed: an integer >= 1");
+        }
+        cfg.seeds = n;
+    }
+    if args.json {
+        cfg.progress = Progress::Hidden;
+    }
+    let report = suite::run(&cfg).context("validation suite")?;
+    report
+        .write(&args.out)
+        .with_context(|| format!("--out {}", args.out.display()))?;
+    let wall = start.elapsed().as_secs_f64();
+    let summary = &report.summary;
+    if args.json {
+        let mut v = serde_json::to_value(summary).context("serialising the summary")?;
+        if let Some(o) = v.as_object_mut() {
+            o.insert("out".into(), args.out.display().to_string().into());
+            o.insert("wall_time_s".into(), wall.into());
+        }
+        crate::cli::common::print_json(&v)?;
+    } else {
+        println!("{:<4} {:<50} evidence", "id", "verdict");
+        for c in &summary.claims {
+            let mut ev = c.evidence.clone();
+            if ev.chars().count() > 100 {
+                ev = ev.chars().take(97).collect::<String>() + "...";
+            }
+            println!("{:<4} {:<50} {}", c.id, c.verdict.to_string(), ev);
+        }
+        println!(
+            "report: {}/index.html ({} files, {:.1} s{})",
+            args.out.display(),
+            summary
+                .files
+                .len()
+                .max(report.figures.len() + report.csvs.len() + 3),
+            wall,
+            if args.quick { ", --quick" } else { "" }
+        );
+    }
+    Ok(())
 }

@@ -1,0 +1,337 @@
+//! The validation report: a data model ([`Report`]) and its writers — `summary.json`
+//! (serde_json), `report.md`, a self-contained `index.html` (inline CSS and SVG), SVG figures
+//! ([`svg`]) and CSV signals ([`csv`]).
+//!
+//! # Atomicity
+//! The whole report directory appears atomically: every file is first written into a sibling
+//! staging directory `DIR.tmp-<pid>`; only when all of them are written is the staging directory
+//! renamed to `DIR`. If `DIR` already exists it is first renamed to `DIR.old-<pid>` and removed
+//! after the swap, so a reader sees the complete old report, then (for the instant between the
+//! two renames) no report, then the complete new one — never a mixture or a half-written file.
+//! On any error the staging directory is removed and `DIR` is left as it was.
+
+pub mod csv;
+pub mod html;
+pub mod markdown;
+pub mod svg;
+
+use crate::error::{Result, ValidationError};
+use crate::verdict::ClaimResult;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// A table of text cells.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Table {
+    /// Caption above the table.
+    pub caption: String,
+    /// Column headings.
+    pub header: Vec<String>,
+    /// Rows of cells (each as long as the header).
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    /// An empty table with a caption and headings.
+    pub fn new(caption: impl Into<String>, header: &[&str]) -> Self {
+        Self {
+            caption: caption.into(),
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Appends a row.
+    pub fn row(&mut self, cells: Vec<String>) {
+        self.rows.push(cells);
+    }
+}
+
+/// A figure: file stem, caption and its SVG text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedFigure {
+    /// File stem, e.g. `fig05_case1_errors` (written as `fig05_case1_errors.svg`).
+    pub name: String,
+    /// Caption.
+    pub caption: String,
+    /// The SVG document.
+    pub svg: String,
+}
+
+/// A section of the report.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Section {
+    /// Heading.
+    pub title: String,
+    /// Paragraphs (plain text; Markdown-escaped where needed by the writers).
+    pub paragraphs: Vec<String>,
+    /// Tables.
+    pub tables: Vec<Table>,
+    /// Names of figures (from [`Report::figures`]) shown in this section.
+    pub figures: Vec<String>,
+}
+
+/// What goes into `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Tool name and version.
+    pub tool: String,
+    /// Whether this was a `--quick` run.
+    pub quick: bool,
+    /// One entry per claim C1–C8.
+    pub claims: Vec<ClaimResult>,
+    /// Measured numbers, by experiment.
+    pub metrics: serde_json::Value,
+    /// Wall time of each stage and the total, s.
+    pub timings: BTreeMap<String, f64>,
+    /// Components and whether they were available (`available` / `missing`).
+    pub components: BTreeMap<String, String>,
+    /// Files written, relative to the report directory.
+    pub files: Vec<String>,
+}
+
+/// A complete report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// Title.
+    pub title: String,
+    /// The summary.
+    pub summary: Summary,
+    /// Sections in order.
+    pub sections: Vec<Section>,
+    /// Figures.
+    pub figures: Vec<NamedFigure>,
+    /// CSV files: file stem and content.
+    pub csvs: Vec<(String, csv::Csv)>,
+}
+
+fn io_err(path: &Path, e: std::io::Error) -> ValidationError {
+    ValidationError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+fn check_name(name: &str) -> Result<()> {
+    let ok = !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+        && !name.starts_with('.');
+    if ok {
+        Ok(())
+    } else {
+        Err(ValidationError::Report {
+            what: format!("file name `{name}`"),
+            message: "allowed: ASCII letters, digits, `_`, `-`, `.` (not leading)".into(),
+        })
+    }
+}
+
+impl Report {
+    /// All files of the report: (relative name, bytes). `summary.files` is filled in.
+    pub fn render(&self) -> Result<Vec<(String, Vec<u8>)>> {
+        let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+        for f in &self.figures {
+            check_name(&f.name)?;
+            files.push((format!("{}.svg", f.name), f.svg.clone().into_bytes()));
+        }
+        for (name, c) in &self.csvs {
+            check_name(name)?;
+            files.push((format!("{name}.csv"), c.render(name)?.into_bytes()));
+        }
+        files.push(("report.md".into(), markdown::render(self).into_bytes()));
+        files.push(("index.html".into(), html::render(self).into_bytes()));
+        let mut summary = self.summary.clone();
+        summary.files = files.iter().map(|(n, _)| n.clone()).collect();
+        summary.files.push("summary.json".into());
+        let json = serde_json::to_vec_pretty(&summary).map_err(|e| ValidationError::Report {
+            what: "summary.json".into(),
+            message: e.to_string(),
+        })?;
+        files.push(("summary.json".into(), json));
+        let mut seen = std::collections::BTreeSet::new();
+        for (n, _) in &files {
+            if !seen.insert(n.clone()) {
+                return Err(ValidationError::Report {
+                    what: format!("file `{n}`"),
+                    message: "written twice".into(),
+                });
+            }
+        }
+        Ok(files)
+    }
+
+    /// Writes the report into `dir` atomically (module docs). Returns the paths written.
+    pub fn write(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        let files = self.render()?;
+        write_dir_atomic(dir, &files)
+    }
+}
+
+/// Writes `files` (relative name, bytes) as the directory `dir`, atomically (module docs).
+pub fn write_dir_atomic(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<Vec<PathBuf>> {
+    let name = dir
+        .file_name()
+        .ok_or_else(|| ValidationError::Io {
+            path: dir.to_path_buf(),
+            message: "has no directory name".into(),
+        })?
+        .to_string_lossy()
+        .to_string();
+    let parent = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent).map_err(|e| io_err(parent, e))?;
+    let pid = std::process::id();
+    let stage = parent.join(format!("{name}.tmp-{pid}"));
+    let old = parent.join(format!("{name}.old-{pid}"));
+    if stage.exists() {
+        std::fs::remove_dir_all(&stage).map_err(|e| io_err(&stage, e))?;
+    }
+    let result = (|| {
+        std::fs::create_dir(&stage).map_err(|e| io_err(&stage, e))?;
+        for (n, bytes) in files {
+            let p = stage.join(n);
+            std::fs::write(&p, bytes).map_err(|e| io_err(&p, e))?;
+        }
+        let had_old = dir.exists();
+        if had_old {
+            if old.exists() {
+                std::fs::remove_dir_all(&old).map_err(|e| io_err(&old, e))?;
+            }
+            std::fs::rename(dir, &old).map_err(|e| io_err(dir, e))?;
+        }
+        if let Err(e) = std::fs::rename(&stage, dir) {
+            if had_old {
+                let _ = std::fs::rename(&old, dir);
+            }
+            return Err(io_err(dir, e));
+        }
+        if had_old {
+            std::fs::remove_dir_all(&old).map_err(|e| io_err(&old, e))?;
+        }
+        Ok(())
+    })();
+    if result.is_err() && stage.exists() {
+        let _ = std::fs::remove_dir_all(&stage);
+    }
+    result?;
+    Ok(files.iter().map(|(n, _)| dir.join(n)).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verdict::{claim_text, ClaimResult};
+
+    fn tmpdir(tag: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("bks-report-test-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    pub(crate) fn sample_report() -> Report {
+        let chart = svg::LineChart::new("e", "t [s]", "e [rad]").with(svg::Series::new(
+            "raw",
+            vec![0.0, 1.0, 2.0],
+            vec![0.0, 1.0, 0.5],
+        ));
+        let mut t = Table::new("numbers", &["a", "b|c"]);
+        t.row(vec!["1".into(), "<2>".into()]);
+        Report {
+            title: "BKS validation".into(),
+            summary: Summary {
+                tool: "bks 0.1.0".into(),
+                quick: true,
+                claims: vec![ClaimResult::not_measured(
+                    "C4",
+                    claim_text("C4"),
+                    "servo joint",
+                )],
+                metrics: serde_json::json!({"x": 1.0}),
+                timings: BTreeMap::from([("total".to_string(), 1.5)]),
+                components: BTreeMap::from([("servo".to_string(), "missing".to_string())]),
+                files: vec![],
+            },
+            sections: vec![Section {
+                title: "S".into(),
+                paragraphs: vec!["para & <b>".into()],
+                tables: vec![t],
+                figures: vec!["fig01".into()],
+            }],
+            figures: vec![NamedFigure {
+                name: "fig01".into(),
+                caption: "cap".into(),
+                svg: chart.render("fig01").unwrap(),
+            }],
+            csvs: vec![(
+                "signals".into(),
+                csv::Csv::new().column("t", vec![0.0, 1.0]),
+            )],
+        }
+    }
+
+    #[test]
+    fn writes_every_file_and_replaces_an_old_report() {
+        let base = tmpdir("write");
+        let dir = base.join("report");
+        let r = sample_report();
+        let paths = r.write(&dir).unwrap();
+        for n in [
+            "report.md",
+            "index.html",
+            "summary.json",
+            "fig01.svg",
+            "signals.csv",
+        ] {
+            assert!(dir.join(n).is_file(), "{n}");
+        }
+        assert_eq!(paths.len(), 5);
+        std::fs::write(dir.join("stale.txt"), "x").unwrap();
+        r.write(&dir).unwrap();
+        assert!(
+            !dir.join("stale.txt").exists(),
+            "old report replaced as a whole"
+        );
+        let leftovers: Vec<_> = std::fs::read_dir(&base)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(leftovers.len(), 1, "{leftovers:?}");
+        let json: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(json["claims"][0]["id"], "C4");
+        assert!(json["files"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f == "index.html"));
+        let _ = std::fs::remove_dir_all(&base);
+    }
+
+    #[test]
+    fn a_failing_render_leaves_the_old_report_untouched() {
+        let base = tmpdir("fail");
+        let dir = base.join("report");
+        sample_report().write(&dir).unwrap();
+        let before = std::fs::read(dir.join("summary.json")).unwrap();
+        let mut bad = sample_report();
+        bad.csvs.push((
+            "ragged".into(),
+            csv::Csv::new().column("a", vec![1.0]).column("b", vec![]),
+        ));
+        bad.summary.quick = false;
+        assert!(bad.write(&dir).is_err());
+        assert_eq!(std::fs::read(dir.join("summary.json")).unwrap(), before);
+        let mut bad2 = sample_report();
+        bad2.figures[0].name = "../escape".into();
+        assert!(bad2.write(&dir).is_err());
+        let leftovers = std::fs::read_dir(&base).unwrap().count();
+        assert_eq!(leftovers, 1);
+        let _ = std::fs::remove_dir_all(&base);
+    }
+}

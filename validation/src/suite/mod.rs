@@ -1,0 +1,169 @@
+//! The validation suite: one experiment per claim (or group of claims), each returning its
+//! [`ClaimResult`]s plus the report sections, figures and CSV files behind them. A claim whose
+//! component is not available in this build is reported as "not measured (component missing)",
+//! never with a made-up verdict.
+//!
+//! Wall-clock time is read here only to report timings (and C8's cost per step); it never
+//! influences a simulated number.
+
+use crate::error::Result;
+use crate::montecarlo::Progress;
+use crate::report::{csv::Csv, NamedFigure, Report, Section, Summary};
+use crate::verdict::{claim_text, ClaimResult, CLAIMS};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// How much to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteConfig {
+    /// `--quick`: shorter horizons, fewer seeds.
+    pub quick: bool,
+    /// Monte Carlo seeds for the robustness runs.
+    pub seeds: usize,
+    /// Seeds per closed-loop comparison (cases × controllers).
+    pub comparison_seeds: usize,
+    /// Progress bars.
+    pub progress: Progress,
+}
+
+impl SuiteConfig {
+    /// The full run (≥ 50 robustness seeds) or the quick one.
+    pub fn new(quick: bool) -> Self {
+        if quick {
+            Self {
+                quick,
+                seeds: 8,
+                comparison_seeds: 2,
+                progress: Progress::Auto,
+            }
+        } else {
+            Self {
+                quick,
+                seeds: 50,
+                comparison_seeds: 5,
+                progress: Progress::Auto,
+            }
+        }
+    }
+}
+
+/// What one experiment contributes to the report.
+#[derive(Debug, Default)]
+pub struct Part {
+    /// Claims decided here.
+    pub claims: Vec<ClaimResult>,
+    /// Sections.
+    pub sections: Vec<Section>,
+    /// Figures.
+    pub figures: Vec<NamedFigure>,
+    /// CSV files.
+    pub csvs: Vec<(String, Csv)>,
+    /// Numbers for `summary.json`, under the experiment's key.
+    pub metrics: serde_json::Map<String, serde_json::Value>,
+    /// Components used and their status.
+    pub components: BTreeMap<String, String>,
+}
+
+impl Part {
+    fn merge(&mut self, other: Part) {
+        self.claims.extend(other.claims);
+        self.sections.extend(other.sections);
+        self.figures.extend(other.figures);
+        self.csvs.extend(other.csvs);
+        self.metrics.extend(other.metrics);
+        self.components.extend(other.components);
+    }
+}
+
+/// One experiment: a name (for timings) and the function that runs it.
+type Experiment = (&'static str, fn(&SuiteConfig) -> Result<Part>);
+
+fn missing(ids: &[&str], component: &str) -> Part {
+    let mut p = Part::default();
+    for id in ids {
+        p.claims
+            .push(ClaimResult::not_measured(id, claim_text(id), component));
+    }
+    p.components.insert(component.into(), "missing".into());
+    p
+}
+
+fn table1(_cfg: &SuiteConfig) -> Result<Part> {
+    Ok(missing(&["C1"], "operators (Table 1 procedure)"))
+}
+
+fn observer(_cfg: &SuiteConfig) -> Result<Part> {
+    Ok(missing(&["C6"], "observer-tuning"))
+}
+
+fn moments(_cfg: &SuiteConfig) -> Result<Part> {
+    Ok(missing(&["C7"], "operators (BKS moments)"))
+}
+
+fn manipulator(_cfg: &SuiteConfig) -> Result<Part> {
+    Ok(missing(
+        &["C2", "C3", "C8"],
+        "controller (manipulator closed loop)",
+    ))
+}
+
+fn servo(_cfg: &SuiteConfig) -> Result<Part> {
+    Ok(missing(&["C4", "C5"], "controller (two-mass servo joint)"))
+}
+
+const EXPERIMENTS: [Experiment; 5] = [
+    ("table1", table1),
+    ("observer", observer),
+    ("moments", moments),
+    ("manipulator", manipulator),
+    ("servo", servo),
+];
+
+/// Runs every experiment and assembles the report. Claims come out in the order C1–C8.
+pub fn run(cfg: &SuiteConfig) -> Result<Report> {
+    let start = Instant::now();
+    let mut all = Part::default();
+    let mut timings = BTreeMap::new();
+    for (name, f) in EXPERIMENTS {
+        let t0 = Instant::now();
+        let part = f(cfg)?;
+        timings.insert(name.to_string(), t0.elapsed().as_secs_f64());
+        all.merge(part);
+    }
+    all.claims.sort_by_key(|c| {
+        CLAIMS
+            .iter()
+            .position(|(id, _)| *id == c.id)
+            .unwrap_or(usize::MAX)
+    });
+    timings.insert("total".into(), start.elapsed().as_secs_f64());
+    Ok(Report {
+        title: "BKS validation report".into(),
+        summary: Summary {
+            tool: format!("bks {}", env!("CARGO_PKG_VERSION")),
+            quick: cfg.quick,
+            claims: all.claims,
+            metrics: serde_json::Value::Object(all.metrics),
+            timings,
+            components: all.components,
+            files: Vec::new(),
+        },
+        sections: all.sections,
+        figures: all.figures,
+        csvs: all.csvs,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_claim_appears_once_in_order() {
+        let mut cfg = SuiteConfig::new(true);
+        cfg.progress = Progress::Hidden;
+        let r = run(&cfg).unwrap();
+        let ids: Vec<&str> = r.summary.claims.iter().map(|c| c.id.as_str()).collect();
+        assert_eq!(ids, ["C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8"]);
+    }
+}

@@ -1,3 +1,49 @@
 //! # bks-operators
 //!
-//! Bernstein-family positive linear operators (SPEC §2) as a basis × functional product.
+//! Bernstein-family positive linear operators (SPEC §2) as a **basis × functional** product:
+//! L_n(f; x) = Σ_k φ_{n,k}(x) F_k.
+//!
+//! * Bases ([`basis`]): Bernstein, α-Bernstein, λ-Bernstein, the extended BKS basis with n−1
+//!   shape parameters, Phillips' q-Bernstein, Pólya(–Schurer).
+//! * Functionals ([`functional`]): point nodes, Kantorovich–Stancu cells, q-cells; the function
+//!   is a [`Target`]: a closure ([`Func`]), user [`Samples`] or a [`Monomial`].
+//! * Operators ([`Operator`] from an [`OperatorSpec`]): BK, KS, q-BK, α-BK, λ-BK, BKS,
+//!   Stancu–Pólya–Schurer (34) and classical Bernstein, validated at construction.
+//! * Evaluation: [`Operator::prepare`] reduces L_n f once to Bernstein coefficients
+//!   ([`Prepared`]), evaluated in O(n) (Horner in x/(1−x)) or, for large n, over the
+//!   O(√n) significant terms around the mode — finite for n up to 10⁶ and beyond.
+//! * Moments and convergence ([`moments`], [`convergence`]): SPEC §2.3.
+//!
+//! ## Example
+//! ```
+//! use bks_operators::{Operator, OperatorSpec};
+//! let op = Operator::new(OperatorSpec::bks_paper())?; // n = 6, λ = (−2, 4, 5.5, 4, −2)
+//! let p = op.prepare_fn(f64::exp)?;
+//! assert!((p.eval(0.5)? - 1.68758552767209).abs() < 1e-12);
+//! // Out-of-box shapes are an error unless explicitly allowed:
+//! let bad = OperatorSpec::Bks { n: 6, lambdas: vec![-2.0, 4.0, 11.0, 4.0, -2.0], stancu_a: 0.0, stancu_b: 0.0 };
+//! assert!(Operator::new(bad.clone()).is_err());
+//! let op2 = Operator::with_policy(bad, bks_operators::ShapePolicy::AllowNonpositive)?;
+//! assert!(!op2.is_positive());
+//! # Ok::<(), bks_operators::Error>(())
+//! ```
+//!
+//! ## For the controller (SPEC §4)
+//! * [`SampleWeights`]: the linear weights w(x) on M uniform window samples with
+//!   L(f_pl; x) = Σ w_i f_i (FIR smoother), allocation-free `weights_into`.
+//! * [`BasisEvaluator`]: basis values φ_k(x) into a caller buffer (D̂ = Ŵᵀ Z(τ)).
+
+pub mod basis;
+pub mod convergence;
+pub mod error;
+pub mod functional;
+pub mod moments;
+pub mod operator;
+pub mod quadrature;
+pub mod samples;
+
+pub use basis::Basis;
+pub use error::{Error, Interval, Result};
+pub use functional::{Func, Functional, Monomial, Target};
+pub use operator::{BasisEvaluator, Operator, OperatorSpec, Prepared, SampleWeights, ShapePolicy};
+pub use samples::Samples;

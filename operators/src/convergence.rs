@@ -1,0 +1,1 @@
+//! Convergence (SPEC §2.3).

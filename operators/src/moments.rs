@@ -1,0 +1,1 @@
+//! Moments (SPEC §2.3).

@@ -1,0 +1,615 @@
+//! Operators L_n(f; x) = Σ_k φ_{n,k}(x) F_k (SPEC §2): a [`Basis`] times a [`Functional`],
+//! validated at construction, reduced once to Bernstein (q-Bernstein, Pólya) coefficients by a
+//! [`Banded`] transform (SPEC §2.2 item 6), and evaluated fast by [`Prepared`].
+
+use crate::basis::bernstein::BernsteinPoly;
+use crate::basis::{alpha, bernstein, extended, lambda, polya, q, Banded, Basis};
+use crate::error::{check_x, Error, Interval, Result};
+use crate::functional::{Func, Functional, Target};
+use crate::samples::Samples;
+
+/// What an operator is: the seven operators of SPEC §2.2 plus the classical Bernstein operator.
+/// Parameter names follow SPEC §1.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum OperatorSpec {
+    /// Classical Bernstein B_n f = Σ b_{n,k} f(k/n), n ≥ 1.
+    Bernstein {
+        /// Degree n ≥ 1.
+        n: usize,
+    },
+    /// BK (SPEC §2.2 item 1): Bernstein basis, classical Kantorovich cells, n ≥ 1.
+    Bk {
+        /// Degree n ≥ 1.
+        n: usize,
+    },
+    /// KS (item 2): Bernstein basis, Kantorovich–Stancu cells, 0 ≤ stancu_a ≤ stancu_b.
+    Ks {
+        /// Degree n ≥ 1.
+        n: usize,
+        /// Stancu shift a (paper α in (9)).
+        stancu_a: f64,
+        /// Stancu shift b (paper β in (9)).
+        stancu_b: f64,
+    },
+    /// q-BK (item 3): q-Bernstein basis, q-cells, q ∈ (0, 1].
+    QBk {
+        /// Degree n ≥ 1.
+        n: usize,
+        /// q ∈ (0, 1].
+        q: f64,
+    },
+    /// α-BK (item 4): α-Bernstein basis, KS cells, α ∈ [0, 1], n ≥ 2.
+    AlphaBk {
+        /// Degree n ≥ 2.
+        n: usize,
+        /// α ∈ [0, 1].
+        shape_alpha: f64,
+        /// Stancu shift a.
+        stancu_a: f64,
+        /// Stancu shift b.
+        stancu_b: f64,
+    },
+    /// λ-BK (item 5): λ-Bernstein basis, KS cells, λ ∈ [−n, 1], n ≥ 2.
+    LambdaBk {
+        /// n ≥ 2.
+        n: usize,
+        /// λ ∈ [−n, 1].
+        shape_lambda: f64,
+        /// Stancu shift a.
+        stancu_a: f64,
+        /// Stancu shift b.
+        stancu_b: f64,
+    },
+    /// BKS (item 6): extended basis with n−1 shape parameters, KS cells, n ≥ 2.
+    Bks {
+        /// Degree n ≥ 2.
+        n: usize,
+        /// λ_0..λ_{n−2}, each inside its positivity box.
+        lambdas: Vec<f64>,
+        /// Stancu shift a.
+        stancu_a: f64,
+        /// Stancu shift b.
+        stancu_b: f64,
+    },
+    /// Stancu–Pólya–Schurer (34) (item 7): Pólya basis of degree n + schurer_p, nodes
+    /// (k + node_beta)/(n + node_gamma).
+    Stancu {
+        /// m ≥ 1 (the paper's m).
+        n: usize,
+        /// Schurer extension p.
+        schurer_p: usize,
+        /// Pólya increment a ≥ 0.
+        polya: f64,
+        /// Node shift β.
+        node_beta: f64,
+        /// Node shift γ (> −n).
+        node_gamma: f64,
+    },
+}
+
+impl OperatorSpec {
+    /// CLI name: `bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu` (DESIGN §3).
+    pub fn name(&self) -> &'static str {
+        match self {
+            OperatorSpec::Bernstein { .. } => "bernstein",
+            OperatorSpec::Bk { .. } => "bk",
+            OperatorSpec::Ks { .. } => "ks",
+            OperatorSpec::QBk { .. } => "q-bk",
+            OperatorSpec::AlphaBk { .. } => "alpha-bk",
+            OperatorSpec::LambdaBk { .. } => "lambda-bk",
+            OperatorSpec::Bks { .. } => "bks",
+            OperatorSpec::Stancu { .. } => "stancu",
+        }
+    }
+
+    /// The degree parameter n (m for Stancu).
+    pub fn n(&self) -> usize {
+        match self {
+            OperatorSpec::Bernstein { n }
+            | OperatorSpec::Bk { n }
+            | OperatorSpec::Ks { n, .. }
+            | OperatorSpec::QBk { n, .. }
+            | OperatorSpec::AlphaBk { n, .. }
+            | OperatorSpec::LambdaBk { n, .. }
+            | OperatorSpec::Bks { n, .. }
+            | OperatorSpec::Stancu { n, .. } => *n,
+        }
+    }
+
+    /// BKS with the paper's Table 2 shapes (−2, 4, 5.5, 4, −2), n = 6, a = b = 0.
+    pub fn bks_paper() -> Self {
+        OperatorSpec::Bks {
+            n: 6,
+            lambdas: extended::PAPER_LAMBDAS_N6.to_vec(),
+            stancu_a: 0.0,
+            stancu_b: 0.0,
+        }
+    }
+}
+
+/// Whether shape parameters (α of α-BK, λ of λ-BK, λ_j of BKS) must keep the operator positive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShapePolicy {
+    /// Default: shapes must lie in their positivity ranges (α ∈ [0,1], λ ∈ [−n,1], the BKS box).
+    #[default]
+    PositiveOnly,
+    /// Explicit opt-in: any finite shape is accepted; the operator may then be non-positive
+    /// (basis values < 0, so Shisha–Mond and monotonicity no longer apply). All other parameters
+    /// (n, q, Stancu shifts, ...) are still validated.
+    AllowNonpositive,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Family {
+    Bernstein,
+    Q(f64),
+    Polya(f64),
+}
+
+/// A validated operator: basis, functional, and the banded map F ↦ coefficients.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Operator {
+    spec: OperatorSpec,
+    basis: Basis,
+    functional: Functional,
+    transform: Banded,
+    family: Family,
+    positive: bool,
+}
+
+fn check_stancu(a: f64, b: f64) -> Result<()> {
+    Interval::closed(0.0, f64::MAX).check("stancu_a", a)?;
+    Interval::closed(0.0, f64::MAX).check("stancu_b", b)?;
+    if a > b {
+        return Err(Error::StancuOrder { a, b });
+    }
+    Ok(())
+}
+
+impl Operator {
+    /// Validates `spec` with [`ShapePolicy::PositiveOnly`] and builds the operator.
+    /// Errors: n below what the basis needs (1, or 2 for α/λ/BKS), 0 ≤ a ≤ b violated,
+    /// q ∉ (0,1], α ∉ [0,1], λ ∉ [−n,1], wrong λ count or λ_j outside its box, polya < 0,
+    /// node_gamma ≤ −n, any non-finite parameter.
+    pub fn new(spec: OperatorSpec) -> Result<Self> {
+        Self::with_policy(spec, ShapePolicy::PositiveOnly)
+    }
+
+    /// As [`Operator::new`], with an explicit [`ShapePolicy`].
+    pub fn with_policy(spec: OperatorSpec, policy: ShapePolicy) -> Result<Self> {
+        let allow = policy == ShapePolicy::AllowNonpositive;
+        let at_least_1 = |n: usize| Interval::at_least(1.0).check("n", n as f64).map(|_| ());
+        let (basis, functional, transform, family) = match &spec {
+            OperatorSpec::Bernstein { n } => {
+                at_least_1(*n)?;
+                (
+                    Basis::Bernstein { n: *n },
+                    Functional::nodes(n + 1, *n, 0.0, 0.0),
+                    Banded::identity(n + 1),
+                    Family::Bernstein,
+                )
+            }
+            OperatorSpec::Bk { n } => {
+                at_least_1(*n)?;
+                (
+                    Basis::Bernstein { n: *n },
+                    Functional::kantorovich_stancu(*n, 0.0, 0.0),
+                    Banded::identity(n + 1),
+                    Family::Bernstein,
+                )
+            }
+            OperatorSpec::Ks {
+                n,
+                stancu_a,
+                stancu_b,
+            } => {
+                at_least_1(*n)?;
+                check_stancu(*stancu_a, *stancu_b)?;
+                (
+                    Basis::Bernstein { n: *n },
+                    Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
+                    Banded::identity(n + 1),
+                    Family::Bernstein,
+                )
+            }
+            OperatorSpec::QBk { n, q: qq } => {
+                q::validate(*n, *qq)?;
+                let fam = if *qq == 1.0 {
+                    Family::Bernstein
+                } else {
+                    Family::Q(*qq)
+                };
+                (
+                    Basis::Q { n: *n, q: *qq },
+                    Functional::q_cells(*n, *qq),
+                    Banded::identity(n + 1),
+                    fam,
+                )
+            }
+            OperatorSpec::AlphaBk {
+                n,
+                shape_alpha,
+                stancu_a,
+                stancu_b,
+            } => {
+                alpha::validate(*n, *shape_alpha, allow)?;
+                check_stancu(*stancu_a, *stancu_b)?;
+                (
+                    Basis::Alpha {
+                        n: *n,
+                        alpha: *shape_alpha,
+                    },
+                    Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
+                    alpha::transform(*n, *shape_alpha),
+                    Family::Bernstein,
+                )
+            }
+            OperatorSpec::LambdaBk {
+                n,
+                shape_lambda,
+                stancu_a,
+                stancu_b,
+            } => {
+                lambda::validate(*n, *shape_lambda, allow)?;
+                check_stancu(*stancu_a, *stancu_b)?;
+                (
+                    Basis::Lambda {
+                        n: *n,
+                        lambda: *shape_lambda,
+                    },
+                    Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
+                    lambda::transform(*n, *shape_lambda),
+                    Family::Bernstein,
+                )
+            }
+            OperatorSpec::Bks {
+                n,
+                lambdas,
+                stancu_a,
+                stancu_b,
+            } => {
+                extended::validate(*n, lambdas, allow)?;
+                check_stancu(*stancu_a, *stancu_b)?;
+                (
+                    Basis::Extended {
+                        n: *n,
+                        lambdas: lambdas.clone(),
+                    },
+                    Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
+                    extended::transform(*n, lambdas),
+                    Family::Bernstein,
+                )
+            }
+            OperatorSpec::Stancu {
+                n,
+                schurer_p,
+                polya: a,
+                node_beta,
+                node_gamma,
+            } => {
+                polya::validate(*n, *a, *node_beta, *node_gamma)?;
+                let d = n + schurer_p;
+                let fam = if *a == 0.0 {
+                    Family::Bernstein
+                } else {
+                    Family::Polya(*a)
+                };
+                (
+                    Basis::Polya { d, a: *a },
+                    Functional::nodes(d + 1, *n, *node_beta, *node_gamma),
+                    Banded::identity(d + 1),
+                    fam,
+                )
+            }
+        };
+        let positive = match &spec {
+            OperatorSpec::AlphaBk { shape_alpha, .. } => alpha::ALPHA_RANGE.contains(*shape_alpha),
+            OperatorSpec::LambdaBk {
+                n, shape_lambda, ..
+            } => lambda::lambda_range(*n).contains(*shape_lambda),
+            OperatorSpec::Bks { n, lambdas, .. } => lambdas
+                .iter()
+                .enumerate()
+                .all(|(j, l)| extended::positivity_box(*n, j).contains(*l)),
+            _ => true,
+        };
+        Ok(Self {
+            spec,
+            basis,
+            functional,
+            transform,
+            family,
+            positive,
+        })
+    }
+
+    /// The specification it was built from.
+    pub fn spec(&self) -> &OperatorSpec {
+        &self.spec
+    }
+    /// The basis.
+    pub fn basis(&self) -> &Basis {
+        &self.basis
+    }
+    /// The functional (nodes or cells).
+    pub fn functional(&self) -> &Functional {
+        &self.functional
+    }
+    /// The coefficient transform G = T F.
+    pub fn transform(&self) -> &Banded {
+        &self.transform
+    }
+    /// Number of functionals (= number of basis functions).
+    pub fn len(&self) -> usize {
+        self.functional.len()
+    }
+    /// Always false.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+    /// Polynomial degree of the coefficient form (n, n+1 for λ-BK, m+p for Stancu).
+    pub fn degree(&self) -> usize {
+        self.transform.rows() - 1
+    }
+    /// Whether all shapes are inside their positivity ranges (basis ≥ 0 on [0,1]).
+    pub fn is_positive(&self) -> bool {
+        self.positive
+    }
+
+    /// F_k of `f` (SPEC §2.1), k = 0..len−1.
+    pub fn functional_values<T: Target + ?Sized>(&self, f: &T) -> Result<Vec<f64>> {
+        let mut v = vec![0.0; self.len()];
+        self.functional.apply(f, &mut v)?;
+        Ok(v)
+    }
+
+    /// Reduces the operator applied to `f` to its coefficient form (SPEC §2.2 item 6).
+    pub fn prepare<T: Target + ?Sized>(&self, f: &T) -> Result<Prepared> {
+        let v = self.functional_values(f)?;
+        self.prepare_values(&v)
+    }
+
+    /// [`Operator::prepare`] for a closure.
+    pub fn prepare_fn(&self, f: impl Fn(f64) -> f64) -> Result<Prepared> {
+        self.prepare(&Func(f))
+    }
+
+    /// [`Operator::prepare`] for samples (exact cell means of the piecewise-linear interpolant).
+    pub fn prepare_samples(&self, s: &Samples) -> Result<Prepared> {
+        self.prepare(s)
+    }
+
+    /// Coefficient form from given functional values F_k (length [`Operator::len`]). The map is
+    /// linear; the optimisation of shape parameters can compute F once and vary the shapes.
+    pub fn prepare_values(&self, values: &[f64]) -> Result<Prepared> {
+        if let Some((k, &v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(Error::NonFiniteFunction {
+                t: k as f64,
+                value: v,
+            });
+        }
+        let mut g = vec![0.0; self.transform.rows()];
+        self.transform.apply(values, &mut g)?;
+        let poly = match self.family {
+            Family::Bernstein => Poly::Bernstein(BernsteinPoly::new(g)),
+            Family::Q(qq) => Poly::Q(qq, g),
+            Family::Polya(a) => Poly::Polya(a, g),
+        };
+        Ok(Prepared { poly })
+    }
+
+    /// The direct basis sum Σ_k φ_k(x) F_k with literal basis values (the oracle of the fast
+    /// path; allocating, moderate n).
+    pub fn eval_direct(&self, values: &[f64], x: f64) -> Result<f64> {
+        check_x(x)?;
+        if values.len() != self.len() {
+            return Err(Error::BufferLength {
+                name: "functional values",
+                expected: self.len(),
+                got: values.len(),
+            });
+        }
+        Ok(values
+            .iter()
+            .enumerate()
+            .map(|(k, v)| v * self.basis.value_direct(k, x))
+            .sum())
+    }
+
+    /// A reusable evaluator of the basis values φ_k(x) (allocation-free after construction).
+    pub fn basis_evaluator(&self) -> BasisEvaluator {
+        BasisEvaluator {
+            family: self.family,
+            transform: self.transform.clone(),
+            raw: vec![0.0; self.transform.rows()],
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Poly {
+    Bernstein(BernsteinPoly),
+    Q(f64, Vec<f64>),
+    Polya(f64, Vec<f64>),
+}
+
+/// An operator applied to one f, in coefficient form: L_n(f; x) = Σ_j G_j β_j(x) with β the
+/// Bernstein (q-Bernstein, Pólya) basis of [`Operator::degree`]. O(n) per point for moderate
+/// n and O(√n) significant terms for large n (see [`basis::bernstein`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prepared {
+    poly: Poly,
+}
+
+impl Prepared {
+    /// L_n(f; x) for x ∈ [0, 1]; `Error::OutOfRange { name: "x" }` otherwise (NaN included).
+    #[inline]
+    pub fn eval(&self, x: f64) -> Result<f64> {
+        check_x(x)?;
+        Ok(self.eval_unchecked(x))
+    }
+
+    /// L_n(f; x) without the range check (x must be in [0, 1]).
+    #[inline]
+    pub fn eval_unchecked(&self, x: f64) -> f64 {
+        match &self.poly {
+            Poly::Bernstein(p) => p.eval_unchecked(x),
+            Poly::Q(qq, g) => q::eval(g, *qq, x),
+            Poly::Polya(a, g) => polya::eval(g, *a, x),
+        }
+    }
+
+    /// Evaluates at every x of `xs` into `out` (same length), allocation-free.
+    pub fn eval_into(&self, xs: &[f64], out: &mut [f64]) -> Result<()> {
+        if xs.len() != out.len() {
+            return Err(Error::BufferLength {
+                name: "out",
+                expected: xs.len(),
+                got: out.len(),
+            });
+        }
+        for (o, &x) in out.iter_mut().zip(xs) {
+            *o = self.eval(x)?;
+        }
+        Ok(())
+    }
+
+    /// The coefficients G_j.
+    pub fn coefficients(&self) -> &[f64] {
+        match &self.poly {
+            Poly::Bernstein(p) => p.coefficients(),
+            Poly::Q(_, g) | Poly::Polya(_, g) => g,
+        }
+    }
+
+    /// The coefficient form evaluated as a direct sum with literal basis values (oracle).
+    pub fn eval_direct(&self, x: f64) -> f64 {
+        match &self.poly {
+            Poly::Bernstein(p) => p.eval_direct(x),
+            Poly::Q(qq, g) => {
+                let n = g.len() - 1;
+                g.iter()
+                    .enumerate()
+                    .map(|(k, v)| v * q::value_direct(n, *qq, k, x))
+                    .sum()
+            }
+            Poly::Polya(a, g) => {
+                let d = g.len() - 1;
+                g.iter()
+                    .enumerate()
+                    .map(|(k, v)| v * polya::value_direct(d, *a, k, x))
+                    .sum()
+            }
+        }
+    }
+}
+
+/// Basis values φ_k(x) of an operator into a caller buffer, allocation-free (for the
+/// function-approximation law D̂ = Ŵᵀ Z(τ), SPEC §4 (b)). Computed as φ = Tᵀ β(x) from the
+/// Bernstein (q-, Pólya) values β(x) of the coefficient degree, stable for any n.
+#[derive(Debug, Clone)]
+pub struct BasisEvaluator {
+    family: Family,
+    transform: Banded,
+    raw: Vec<f64>,
+}
+
+impl BasisEvaluator {
+    /// Number of basis functions (length of `out`).
+    pub fn len(&self) -> usize {
+        self.transform.cols
+    }
+    /// Always false.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// φ_k(x), k = 0..len−1, into `out`.
+    pub fn values_into(&mut self, x: f64, out: &mut [f64]) -> Result<()> {
+        check_x(x)?;
+        if out.len() != self.len() {
+            return Err(Error::BufferLength {
+                name: "basis values",
+                expected: self.len(),
+                got: out.len(),
+            });
+        }
+        let d = self.raw.len() - 1;
+        match self.family {
+            Family::Bernstein => bernstein::values_into(d, x, &mut self.raw),
+            Family::Q(qq) => q::values_into(d, qq, x, &mut self.raw),
+            Family::Polya(a) => polya::values_into(d, a, x, &mut self.raw),
+        }
+        self.transform.apply_transpose(&self.raw, out);
+        Ok(())
+    }
+}
+
+/// Linear weights of an operator on M uniform samples f_i = f(i/(M−1)) of [0, 1]:
+/// L(f_pl; x) = Σ_i w_i(x) f_i, f_pl the piecewise-linear interpolant (SPEC §2.1 samples,
+/// SPEC §4 (a) FIR smoother). Cell means of f_pl are linear in the samples, the operator is
+/// linear in the cell means; for a positive operator w ≥ 0 and Σ w = 1.
+#[derive(Debug, Clone)]
+pub struct SampleWeights {
+    basis: BasisEvaluator,
+    phi: Vec<f64>,
+    /// Per functional k: (sample index, weight) of F_k as a combination of samples.
+    rows: Vec<Vec<(usize, f64)>>,
+    m: usize,
+}
+
+impl SampleWeights {
+    /// Precomputes the sparse sample → functional map for `m ≥ 2` uniform samples. Error if a
+    /// node or cell leaves [0, 1] (Stancu nodes may) or m < 2.
+    pub fn new(op: &Operator, m: usize) -> Result<Self> {
+        let grid = Samples::uniform(vec![0.0; m])?;
+        let mut rows = Vec::with_capacity(op.len());
+        match op.functional() {
+            Functional::Points(p) => {
+                for &t in p {
+                    let mut r = Vec::new();
+                    grid.point_weights(t, |i, w| r.push((i, w)))?;
+                    rows.push(r);
+                }
+            }
+            Functional::Cells(c) => {
+                for &(lo, hi) in c {
+                    let mut r = Vec::new();
+                    grid.cell_weights(lo, hi, |i, w| r.push((i, w)))?;
+                    rows.push(r);
+                }
+            }
+        }
+        Ok(Self {
+            basis: op.basis_evaluator(),
+            phi: vec![0.0; op.len()],
+            rows,
+            m,
+        })
+    }
+
+    /// Number of samples M.
+    pub fn samples(&self) -> usize {
+        self.m
+    }
+
+    /// w_i(x), i = 0..M−1, into `out` (length M), allocation-free.
+    pub fn weights_into(&mut self, x: f64, out: &mut [f64]) -> Result<()> {
+        if out.len() != self.m {
+            return Err(Error::BufferLength {
+                name: "weights",
+                expected: self.m,
+                got: out.len(),
+            });
+        }
+        self.basis.values_into(x, &mut self.phi)?;
+        out.fill(0.0);
+        for (row, p) in self.rows.iter().zip(&self.phi) {
+            for &(i, w) in row {
+                out[i] += p * w;
+            }
+        }
+        Ok(())
+    }
+}

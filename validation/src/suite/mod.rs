@@ -13,6 +13,9 @@ use crate::verdict::{claim_text, ClaimResult, CLAIMS};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
+pub mod manipulator;
+pub mod record;
+
 /// How much to run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SuiteConfig {
@@ -65,7 +68,8 @@ pub struct Part {
 }
 
 impl Part {
-    fn merge(&mut self, other: Part) {
+    /// Appends another part.
+    pub fn merge(&mut self, other: Part) {
         self.claims.extend(other.claims);
         self.sections.extend(other.sections);
         self.figures.extend(other.figures);

@@ -15,13 +15,22 @@
 
 pub mod error;
 pub mod gains;
+pub mod jury;
 pub mod observer;
+pub mod poles;
 pub mod s_lambda;
+pub mod transfer;
 
 pub use error::{Error, Result};
 pub use gains::Gains;
+pub use jury::{jury_stable, jury_stable_gains, s_is_stable, STABLE_S_INTERVAL};
 pub use observer::AbgObserver;
+pub use poles::{
+    characteristic_polynomial, characteristic_polynomial_54, closed_form_poles, cubic_roots,
+    eigenvalue_poles, polynomial_poles, transition_matrix, verify_poles, PoleVerification, C64,
+};
 pub use s_lambda::{
     s_from_tracking_index, s_from_tracking_index_paper, tracking_index_from_s,
     PAPER_FORMULA_MAX_LAMBDA,
 };
+pub use transfer::TransferFunction;

@@ -1,5 +1,6 @@
 //! Zero allocations per observer step (DESIGN §4), proven with a counting global allocator.
 #![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; it only forwards to System.
+#![allow(clippy::needless_range_loop)] // index loops over fixed 3- and 4-vectors read clearer
 
 use bks_observer_tuning::{AbgObserver, Gains};
 use std::alloc::{GlobalAlloc, Layout, System};

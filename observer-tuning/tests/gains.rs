@@ -1,4 +1,5 @@
 //! Gains (49)–(52): the golden row of the issue, relations (51), typed errors.
+#![allow(clippy::needless_range_loop)] // index loops over fixed 3- and 4-vectors read clearer
 
 use bks_observer_tuning::{Error, Gains};
 use proptest::prelude::*;

@@ -1,6 +1,7 @@
 //! The runtime observer (SPEC §3, last bullet): the residual third state converges to the true
 //! disturbance for any known input; replacing it with the model acceleration puts a pole at z = 1
 //! and the estimate drifts.
+#![allow(clippy::needless_range_loop)] // index loops over fixed 3- and 4-vectors read clearer
 
 use bks_observer_tuning::{AbgObserver, Gains};
 use nalgebra::Matrix3;

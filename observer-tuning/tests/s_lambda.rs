@@ -1,5 +1,6 @@
 //! s ↔ λ (SPEC §3 "s from λ"): accuracy against an exact big-integer oracle, monotonicity,
 //! round trips, the paper's (53) and its loss of accuracy, typed errors.
+#![allow(clippy::needless_range_loop)] // index loops over fixed 3- and 4-vectors read clearer
 
 mod common;
 

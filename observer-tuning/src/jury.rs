@@ -1,0 +1,73 @@
+//! Jury's stability test (the Schur–Cohn–Jury table) for real polynomials, and the stability
+//! region of the one-knob design (SPEC §3: all poles inside the unit circle ⇔ 0 < s < 1).
+
+use crate::error::{Error, Result};
+use crate::poles::characteristic_polynomial;
+
+/// Largest degree [`jury_stable`] accepts (it works on a fixed stack buffer: no allocation).
+pub const JURY_MAX_DEGREE: usize = 15;
+
+/// Jury's test: `true` iff every root of c₀zⁿ + … + cₙ (descending powers, c₀ ≠ 0) lies strictly
+/// inside the unit circle. Each row of Jury's table is the Schur–Cohn reduction
+/// q(z) = [c₀·p(z) − cₙ·p*(z)]/z of degree n−1 (p* the reversed polynomial); p is stable iff
+/// |cₙ| < |c₀| and q is stable. Roots on the circle count as unstable.
+///
+/// Errors: [`Error::DegeneratePolynomial`] (c₀ = 0, fewer than 2 coefficients or degree above
+/// [`JURY_MAX_DEGREE`]); [`Error::NonFinite`].
+pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {
+    let n = coeffs.len();
+    if !(2..=JURY_MAX_DEGREE + 1).contains(&n) || coeffs[0] == 0.0 {
+        return Err(Error::DegeneratePolynomial {
+            len: n,
+            leading: coeffs.first().copied().unwrap_or(0.0),
+        });
+    }
+    for &v in coeffs {
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                parameter: "polynomial coefficient",
+                value: v,
+            });
+        }
+    }
+    let mut buf = [0.0f64; JURY_MAX_DEGREE + 1];
+    buf[..n].copy_from_slice(coeffs);
+    let mut len = n;
+    while len > 1 {
+        let (lead, last) = (buf[0], buf[len - 1]);
+        if last.abs() >= lead.abs() {
+            return Ok(false);
+        }
+        // q_k = c₀·c_k − c_n·c_{n−k}, k = 0..n−1 (the z⁻¹ drops the vanishing last term).
+        let mut next = [0.0f64; JURY_MAX_DEGREE + 1];
+        for k in 0..len - 1 {
+            next[k] = lead * buf[k] - last * buf[len - 1 - k];
+        }
+        // Normalise to avoid overflow/underflow through the recursion (does not change roots).
+        let scale = next[..len - 1].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if scale == 0.0 || !scale.is_finite() {
+            return Ok(false);
+        }
+        for k in 0..len - 1 {
+            buf[k] = next[k] / scale;
+        }
+        len -= 1;
+    }
+    Ok(true)
+}
+
+/// Jury's test for arbitrary dimensionless gains (α, β, γ) with K = [α, β/T, 2γ/T²] (49) on
+/// det(zI − (I−KH)F) (SPEC §3). Errors: [`Error::NonFinite`].
+pub fn jury_stable_gains(alpha: f64, beta: f64, gamma: f64) -> Result<bool> {
+    jury_stable(&characteristic_polynomial(alpha, beta, gamma)?)
+}
+
+/// The stability region of the one-knob design: the open interval (0, 1) of s (SPEC §3, claim
+/// C6). A design is stable iff `STABLE_S_INTERVAL.0 < s < STABLE_S_INTERVAL.1`.
+pub const STABLE_S_INTERVAL: (f64, f64) = (0.0, 1.0);
+
+/// `true` iff the one-knob design with this s has all poles strictly inside the unit circle,
+/// i.e. 0 < s < 1 (SPEC §3). Any f64 accepted (NaN → false).
+pub fn s_is_stable(s: f64) -> bool {
+    s > STABLE_S_INTERVAL.0 && s < STABLE_S_INTERVAL.1
+}

@@ -1,0 +1,255 @@
+//! Poles of the observer, three independent ways (SPEC §3): the closed form in s, the eigenvalues
+//! of (I − KH)F (nalgebra), and the roots of the corrected characteristic polynomial (54).
+
+use crate::error::{Error, Result};
+use crate::gains::Gains;
+use crate::jury::jury_stable;
+use nalgebra::{Complex, Matrix3};
+
+/// A complex number (re, im) in f64.
+pub type C64 = Complex<f64>;
+
+fn finite(parameter: &'static str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::NonFinite { parameter, value })
+    }
+}
+
+/// The monic characteristic polynomial det(zI − (I−KH)F) for general dimensionless gains with
+/// K = [α, β/T, 2γ/T²] (SPEC §3): z³ + (α+β+γ−3)z² + (3−2α−β+γ)z + (α−1), coefficients in
+/// descending powers of z. Independent of T. Errors: [`Error::NonFinite`].
+pub fn characteristic_polynomial(alpha: f64, beta: f64, gamma: f64) -> Result<[f64; 4]> {
+    let (a, b, c) = (
+        finite("alpha", alpha)?,
+        finite("beta", beta)?,
+        finite("gamma", gamma)?,
+    );
+    Ok([1.0, a + b + c - 3.0, 3.0 - 2.0 * a - b + c, a - 1.0])
+}
+
+/// The paper's (54), corrected (SPEC §3): R(z) = (−s−1)z³ + (7s−1)z² + (s³−7s²)z + (s³+s²),
+/// descending powers of z, for any finite s (stability-region analysis needs s ∉ (0,1) too).
+/// R = −(1+s)·det(zI − (I−KH)F). Errors: [`Error::NonFinite`].
+pub fn characteristic_polynomial_54(s: f64) -> Result<[f64; 4]> {
+    let s = finite("s", s)?;
+    Ok([
+        -s - 1.0,
+        7.0 * s - 1.0,
+        s * s * s - 7.0 * s * s,
+        s * s * s + s * s,
+    ])
+}
+
+/// (54) **as printed** in the paper, with the erratum "s³ + s³" (= 2s³) as constant term. Kept
+/// only to document the typo: with it G_θ(1) ≠ 1 (see tests). Errors: [`Error::NonFinite`].
+pub fn characteristic_polynomial_54_as_printed(s: f64) -> Result<[f64; 4]> {
+    let s = finite("s", s)?;
+    Ok([
+        -s - 1.0,
+        7.0 * s - 1.0,
+        s * s * s - 7.0 * s * s,
+        2.0 * s * s * s,
+    ])
+}
+
+/// Closed-form poles (SPEC §3): s and [−(s²−6s+1) ± (1−s)√(s²−14s+1)] / (2(1+s)), the roots of
+/// (z − s)·[(1+s)z² + (s²−6s+1)z + s(1+s)]. The pair is complex with modulus √s for
+/// 7−4√3 < s < 1. Any finite s ≠ −1. Errors: [`Error::NonFinite`]; [`Error::S`] for s = −1
+/// (the leading coefficient 1+s vanishes).
+pub fn closed_form_poles(s: f64) -> Result<[C64; 3]> {
+    let s = finite("s", s)?;
+    if s == -1.0 {
+        return Err(Error::S { value: s });
+    }
+    let b = s * s - 6.0 * s + 1.0;
+    let disc = s * s - 14.0 * s + 1.0;
+    let den = 2.0 * (1.0 + s);
+    let u = 1.0 - s;
+    let pair = if disc >= 0.0 {
+        // Real pair: the larger-magnitude root first, the other from the product s (Vieta),
+        // avoiding cancellation.
+        let q = -(b + b.signum() * u.abs() * disc.sqrt()) / den;
+        let other = if q != 0.0 { s / q } else { -b / (1.0 + s) };
+        [C64::new(q, 0.0), C64::new(other, 0.0)]
+    } else {
+        let re = -b / den;
+        let im = u * (-disc).sqrt() / den;
+        [C64::new(re, im), C64::new(re, -im)]
+    };
+    Ok([C64::new(s, 0.0), pair[0], pair[1]])
+}
+
+/// The closed-loop observer matrix (I − KH)F of the constant-acceleration model, in physical
+/// units: F = [[1, T, T²/2], [0, 1, T], [0, 0, 1]], H = [1, 0, 0], K = [k₁, k₂, k₃] (49).
+/// x̂(k) = (I−KH)F x̂(k−1) + K y(k).
+pub fn transition_matrix(k: [f64; 3], dt: f64) -> Matrix3<f64> {
+    let t = dt;
+    let f = Matrix3::new(1.0, t, 0.5 * t * t, 0.0, 1.0, t, 0.0, 0.0, 1.0);
+    let kh = Matrix3::new(k[0], 0.0, 0.0, k[1], 0.0, 0.0, k[2], 0.0, 0.0);
+    (Matrix3::identity() - kh) * f
+}
+
+/// Poles as the eigenvalues of (I − KH)F (nalgebra's real Schur form). The matrix is first
+/// balanced by the diagonal similarity D⁻¹AD, D = diag(1, 1/T, 2/T²) — i.e. written in the
+/// state [θ, Tω, T²a/2] — which leaves the eigenvalues unchanged and keeps ‖A‖ ~ 1 so the
+/// Schur backward error ε‖A‖ does not scale with 1/T².
+pub fn eigenvalue_poles(gains: &Gains) -> [C64; 3] {
+    eigenvalues_balanced(gains.gain(), gains.dt())
+}
+
+/// [`eigenvalue_poles`] for an arbitrary gain vector K (physical units) and period T.
+pub fn eigenvalues_balanced(k: [f64; 3], dt: f64) -> [C64; 3] {
+    let a = transition_matrix(k, dt);
+    let d = [1.0, 1.0 / dt, 2.0 / (dt * dt)];
+    let b = Matrix3::from_fn(|i, j| a[(i, j)] * d[j] / d[i]);
+    let e = b.complex_eigenvalues();
+    [e[0], e[1], e[2]]
+}
+
+/// Roots of a real cubic c₀z³ + c₁z² + c₂z + c₃ (descending powers, c₀ ≠ 0), independent of
+/// any eigenvalue routine: one real root by safeguarded Newton inside the Cauchy bound, synthetic
+/// deflation, the quadratic by the cancellation-free formula, then one complex Newton polish of
+/// each deflated root on the original cubic. Errors: [`Error::DegeneratePolynomial`],
+/// [`Error::NonFinite`].
+pub fn cubic_roots(c: &[f64; 4]) -> Result<[C64; 3]> {
+    for &v in c {
+        finite("polynomial coefficient", v)?;
+    }
+    if c[0] == 0.0 {
+        return Err(Error::DegeneratePolynomial {
+            len: 4,
+            leading: c[0],
+        });
+    }
+    let (a, b, d) = (c[1] / c[0], c[2] / c[0], c[3] / c[0]);
+    let p = |x: f64| ((x + a) * x + b) * x + d;
+    let dp = |x: f64| (3.0 * x + 2.0 * a) * x + b;
+    let bound = 1.0 + a.abs().max(b.abs()).max(d.abs());
+    let (mut lo, mut hi) = (-bound, bound); // p(lo) < 0 < p(hi)
+    let mut x = 0.0f64;
+    for _ in 0..200 {
+        let fx = p(x);
+        if fx == 0.0 {
+            break;
+        }
+        if fx > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let d1 = dp(x);
+        let newton = if d1 != 0.0 { x - fx / d1 } else { f64::NAN };
+        if newton > lo && newton < hi {
+            if (newton - x).abs() <= 1e-8 * x.abs() {
+                // Quadratic regime: one polishing step and done.
+                let d2 = dp(newton);
+                x = if d2 != 0.0 {
+                    newton - p(newton) / d2
+                } else {
+                    newton
+                };
+                break;
+            }
+            x = newton;
+        } else {
+            let mid = 0.5 * (lo + hi);
+            if mid == lo || mid == hi {
+                break;
+            }
+            x = mid;
+        }
+    }
+    let r = x;
+    // z³ + a z² + b z + d = (z − r)(z² + q1 z + q2)
+    let q1 = a + r;
+    let q2 = b + r * q1;
+    let disc = q1 * q1 - 4.0 * q2;
+    let mut pair = if disc >= 0.0 {
+        let big = -(q1 + q1.signum() * disc.sqrt()) / 2.0;
+        let small = if big != 0.0 { q2 / big } else { 0.0 };
+        [C64::new(big, 0.0), C64::new(small, 0.0)]
+    } else {
+        let im = (-disc).sqrt() / 2.0;
+        [C64::new(-q1 / 2.0, im), C64::new(-q1 / 2.0, -im)]
+    };
+    for z in pair.iter_mut() {
+        let pz = ((*z + a) * *z + b) * *z + d;
+        let dpz = (*z * 3.0 + 2.0 * a) * *z + b;
+        if dpz.norm() > 0.0 {
+            let step = pz / dpz;
+            // Accept the polish only if it reduces the residual (it can not near a double root).
+            let w = *z - step;
+            let pw = ((w + a) * w + b) * w + d;
+            if pw.norm() < pz.norm() {
+                *z = w;
+            }
+        }
+    }
+    Ok([C64::new(r, 0.0), pair[0], pair[1]])
+}
+
+/// Poles as roots of the corrected (54), R(z) for the gains' s.
+pub fn polynomial_poles(gains: &Gains) -> [C64; 3] {
+    // s ∈ (0,1) so R's leading coefficient −(1+s) ≠ 0 and all coefficients are finite.
+    let r = characteristic_polynomial_54(gains.s()).unwrap_or([1.0, 0.0, 0.0, 0.0]);
+    cubic_roots(&r).unwrap_or([C64::new(f64::NAN, f64::NAN); 3])
+}
+
+/// Largest distance between two sets of three poles, matched greedily (each pole of `a` to the
+/// nearest unused pole of `b`).
+pub fn max_pole_distance(a: &[C64; 3], b: &[C64; 3]) -> f64 {
+    let mut used = [false; 3];
+    let mut worst = 0.0f64;
+    for za in a {
+        let mut best = (f64::INFINITY, 0usize);
+        for (j, zb) in b.iter().enumerate() {
+            let d = (za - zb).norm();
+            if !used[j] && d < best.0 {
+                best = (d, j);
+            }
+        }
+        used[best.1] = true;
+        worst = worst.max(best.0);
+    }
+    worst
+}
+
+/// The full three-way pole verification of SPEC §3 for a design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoleVerification {
+    /// Closed-form poles ([`closed_form_poles`]).
+    pub closed_form: [C64; 3],
+    /// Eigenvalues of (I − KH)F ([`eigenvalue_poles`]).
+    pub eigenvalues: [C64; 3],
+    /// Roots of the corrected (54) ([`polynomial_poles`]).
+    pub polynomial_roots: [C64; 3],
+    /// Largest pairwise disagreement between the three sets.
+    pub max_discrepancy: f64,
+    /// max |z| over the closed-form poles.
+    pub spectral_radius: f64,
+    /// Jury's test on det(zI − (I−KH)F) ([`crate::jury_stable`]).
+    pub jury_stable: bool,
+}
+
+/// Verifies the poles of a design three ways and runs Jury's test (SPEC §3).
+pub fn verify_poles(gains: &Gains) -> PoleVerification {
+    let closed = closed_form_poles(gains.s()).unwrap_or([C64::new(f64::NAN, f64::NAN); 3]);
+    let eig = eigenvalue_poles(gains);
+    let roots = polynomial_poles(gains);
+    let disc = max_pole_distance(&closed, &eig)
+        .max(max_pole_distance(&closed, &roots))
+        .max(max_pole_distance(&eig, &roots));
+    let radius = closed.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let poly = characteristic_polynomial(gains.alpha(), gains.beta(), gains.gamma())
+        .unwrap_or([1.0, 0.0, 0.0, 0.0]);
+    PoleVerification {
+        closed_form: closed,
+        eigenvalues: eig,
+        polynomial_roots: roots,
+        max_discrepancy: disc,
+        spectral_radius: radius,
+        jury_stable: jury_stable(&poly).unwrap_or(false),
+    }
+}

@@ -18,8 +18,10 @@ pub mod gains;
 pub mod jury;
 pub mod observer;
 pub mod poles;
+pub mod riccati;
 pub mod s_lambda;
 pub mod transfer;
+pub mod variance;
 
 pub use error::{Error, Result};
 pub use gains::Gains;
@@ -29,8 +31,10 @@ pub use poles::{
     characteristic_polynomial, characteristic_polynomial_54, closed_form_poles, cubic_roots,
     eigenvalue_poles, polynomial_poles, transition_matrix, verify_poles, PoleVerification, C64,
 };
+pub use riccati::{kalman_gain_for_tracking_index, steady_state_kalman_gain, KalmanSteadyState};
 pub use s_lambda::{
     s_from_tracking_index, s_from_tracking_index_paper, tracking_index_from_s,
     PAPER_FORMULA_MAX_LAMBDA,
 };
 pub use transfer::TransferFunction;
+pub use variance::{variance_reduction, VarianceReduction};

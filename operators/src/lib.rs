@@ -39,8 +39,10 @@ pub mod error;
 pub mod functional;
 pub mod moments;
 pub mod operator;
+pub mod optimize;
 pub mod quadrature;
 pub mod samples;
+pub mod table1;
 
 pub use basis::Basis;
 pub use error::{Error, Interval, Result};

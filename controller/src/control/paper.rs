@@ -1,0 +1,351 @@
+//! The paper's controller (26)–(28) on the nominal model, with the observer (27), the α-β-γ
+//! bank and a pluggable disturbance estimate D̂.
+//!
+//! # Control law (one step, period T, step k)
+//! 1. α-β-γ bank ([`AbgBank`], s = 0.55 by default): measurement q_m(k), known input u(k−1) →
+//!    θ̂, ω̂ and the raw disturbance estimate d̂ (rad/s²).
+//! 2. Error observer (27) ([`ErrorObserver`]) on e(k) = q_m(k) − q_d(k) with the model
+//!    acceleration a(k−1) = u(k−1) + D̂(k−1) − q̈_d(k−1) → ê (rad), ρ (rad/s).
+//! 3. s₁ = ρ + μ_d ê, the observer form of (30).
+//! 4. D̂(k) from the estimator (`none`, `raw`, `bks-smooth`, `bks-adaptive`), or — `oracle`
+//!    only — the true D from the simulator's ground truth (see below).
+//! 5. (26): u = q̈_d − K_d ρ − K_p ê − D̂ (rad/s²).
+//! 6. Computed torque on the nominal model: τ = M0(θ̂)u + C0(θ̂, ω̂)ω̂ + G0(θ̂) (RNEA, N·m), so
+//!    that the plant gives q̈ = u + D (SPEC §4, D of `crate::sim::plant`).
+//!
+//! With D̂ = D the error obeys ë = −K_d ρ − K_p ê, with (27) in known-input form the poles are
+//! those of s² + K_d s + K_p and s² + L_d s + L_p (see [`crate::observer::output_feedback`]).
+//!
+//! # Gains (28) and Table 2
+//! (28) prints K_p = μ_d K_d, K_d = (k_d + γ)I, L_p = μ_d l_d I, L_d = (l_d + μ_d)I; Table 2
+//! gives K_p = 14I, K_d = 10I, μ_d = 5, k_d = 10, l_d = 2/3, inconsistent with K_p = μ_d K_d
+//! (= 50I). SPEC §4: K_p, K_d, L_p, L_d are independent; the `table2` preset is K_p = 14,
+//! K_d = 10 (i.e. γ = 0 with k_d = 10), μ_d = 5 for s₁, and through (28) L_p = μ_d l_d = 10/3,
+//! L_d = l_d + μ_d = 17/3.
+//!
+//! # Oracle
+//! The `oracle` source feeds in the true D: with v = q̈_d − K_d ρ − K_p ê, it applies the torque
+//! τ for which the true plant's q̈ equals v now (`Truth::inverse_dynamics`), records
+//! D̂ = D(τ) (`Truth::disturbance_for_torque`) and u = v − D̂; so u + D = v exactly at t_k and the
+//! only remaining error is the zero-order hold of τ over the period (first order in T).
+
+use crate::control::error::{check_positive, ControlError};
+use crate::controller::{ControlInput, Controller};
+use crate::dynamics::rnea;
+use crate::estimator::{DisturbanceEstimator, Estimator, EstimatorInput, EstimatorSpec};
+use crate::observer::{AbgBank, ErrorObserver, ObserverGains, ObserverInput};
+use crate::robot::{Data, Model, MAX_DOF};
+use crate::sim::plant::PlantWorkspace;
+use crate::Error;
+
+/// Validated feedback gains of (26) and the surface slope μ_d of (30), per joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperGains {
+    n: usize,
+    kp: [f64; MAX_DOF],
+    kd: [f64; MAX_DOF],
+    mu_d: f64,
+}
+
+impl PaperGains {
+    /// K_p (s⁻²), K_d (s⁻¹) per joint (finite, > 0) and μ_d (s⁻¹, finite, > 0).
+    ///
+    /// # Errors
+    /// [`ControlError::Model`] (`WrongLength`, `InvalidParameter`), [`ControlError::Parameter`].
+    pub fn new(kp: &[f64], kd: &[f64], mu_d: f64) -> Result<Self, ControlError> {
+        let n = kp.len();
+        if n == 0 || n > MAX_DOF {
+            return Err(Error::WrongLength {
+                what: "K_p",
+                expected: n.clamp(1, MAX_DOF),
+                got: n,
+            }
+            .into());
+        }
+        if kd.len() != n {
+            return Err(Error::WrongLength {
+                what: "K_d",
+                expected: n,
+                got: kd.len(),
+            }
+            .into());
+        }
+        let (mut p, mut d) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
+        for j in 0..n {
+            if !(kp[j].is_finite() && kp[j] > 0.0) {
+                return Err(Error::InvalidParameter {
+                    what: "K_p",
+                    index: j,
+                    value: kp[j],
+                    allowed: "finite > 0 s^-2",
+                }
+                .into());
+            }
+            if !(kd[j].is_finite() && kd[j] > 0.0) {
+                return Err(Error::InvalidParameter {
+                    what: "K_d",
+                    index: j,
+                    value: kd[j],
+                    allowed: "finite > 0 s^-1",
+                }
+                .into());
+            }
+            p[j] = kp[j];
+            d[j] = kd[j];
+        }
+        let mu_d = check_positive("mu_d", mu_d, "finite > 0 s^-1")?;
+        Ok(Self {
+            n,
+            kp: p,
+            kd: d,
+            mu_d,
+        })
+    }
+
+    /// Table 2: K_p = 14, K_d = 10, μ_d = 5 on n joints.
+    ///
+    /// # Errors
+    /// As [`PaperGains::new`] (n ∉ 1..=8).
+    pub fn table2(n: usize) -> Result<Self, ControlError> {
+        Self::new(&vec![14.0; n], &vec![10.0; n], 5.0)
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+    /// K_p of joint j.
+    pub fn kp(&self, j: usize) -> f64 {
+        self.kp[j]
+    }
+    /// K_d of joint j.
+    pub fn kd(&self, j: usize) -> f64 {
+        self.kd[j]
+    }
+    /// μ_d.
+    pub fn mu_d(&self) -> f64 {
+        self.mu_d
+    }
+}
+
+/// Where D̂ comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DhatSource {
+    /// A disturbance estimator.
+    Estimator(EstimatorSpec),
+    /// The true D (simulation only; module docs).
+    Oracle,
+}
+
+/// Everything that defines a [`PaperController`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperConfig {
+    /// K_p, K_d, μ_d.
+    pub gains: PaperGains,
+    /// L_p, L_d of (27).
+    pub observer: ObserverGains,
+    /// (27) as printed or with known input (default known input).
+    pub observer_input: ObserverInput,
+    /// α-β-γ design parameter s ∈ (0, 1) (default 0.55).
+    pub s: f64,
+    /// The D̂ source.
+    pub dhat: DhatSource,
+}
+
+impl PaperConfig {
+    /// Table 2 preset (K_p = 14, K_d = 10, μ_d = 5, L_p = 10/3, L_d = 17/3), known-input (27),
+    /// s = 0.55, with the given D̂ source.
+    ///
+    /// # Errors
+    /// n ∉ 1..=8.
+    pub fn table2(n: usize, dhat: DhatSource) -> Result<Self, ControlError> {
+        Ok(Self {
+            gains: PaperGains::table2(n)?,
+            observer: ObserverGains::table2(n)?,
+            observer_input: ObserverInput::KnownInput,
+            s: 0.55,
+            dhat,
+        })
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Source {
+    Est(Estimator),
+    Oracle(Box<Option<PlantWorkspace>>),
+}
+
+/// The paper's controller (module docs). Allocation-free per step.
+#[derive(Debug, Clone)]
+pub struct PaperController {
+    name: &'static str,
+    n: usize,
+    gains: PaperGains,
+    abg: AbgBank,
+    obs: ErrorObserver,
+    source: Source,
+    data: Data,
+    started: bool,
+    u_prev: [f64; MAX_DOF],
+    a_prev: [f64; MAX_DOF],
+    d_hat: [f64; MAX_DOF],
+    raw: [f64; MAX_DOF],
+    s1: [f64; MAX_DOF],
+}
+
+impl PaperController {
+    /// Builds the controller for the nominal model `nominal` at control period `dt` (s).
+    ///
+    /// # Errors
+    /// DOF mismatches between `nominal` and the gains, and every parameter error of the parts.
+    pub fn new(cfg: &PaperConfig, nominal: &Model, dt: f64) -> Result<Self, ControlError> {
+        let n = nominal.dof();
+        if cfg.gains.dof() != n {
+            return Err(Error::WrongLength {
+                what: "controller gains",
+                expected: n,
+                got: cfg.gains.dof(),
+            }
+            .into());
+        }
+        if cfg.observer.dof() != n {
+            return Err(Error::WrongLength {
+                what: "observer gains",
+                expected: n,
+                got: cfg.observer.dof(),
+            }
+            .into());
+        }
+        let abg = AbgBank::new(n, cfg.s, dt)?;
+        let obs = ErrorObserver::new(&cfg.observer, dt, cfg.observer_input)?;
+        let (name, source) = match &cfg.dhat {
+            DhatSource::Oracle => ("oracle", Source::Oracle(Box::new(None))),
+            DhatSource::Estimator(spec) => {
+                let e = Estimator::new(spec, n, dt)?;
+                let name = match spec {
+                    EstimatorSpec::None => "pd",
+                    EstimatorSpec::Raw => "raw",
+                    EstimatorSpec::BksSmooth(_) => "bks-smooth",
+                    EstimatorSpec::BksAdaptive(_) => "bks-adaptive",
+                };
+                (name, Source::Est(e))
+            }
+        };
+        Ok(Self {
+            name,
+            n,
+            gains: cfg.gains,
+            abg,
+            obs,
+            source,
+            data: Data::new(nominal),
+            started: false,
+            u_prev: [0.0; MAX_DOF],
+            a_prev: [0.0; MAX_DOF],
+            d_hat: [0.0; MAX_DOF],
+            raw: [0.0; MAX_DOF],
+            s1: [0.0; MAX_DOF],
+        })
+    }
+
+    /// The α-β-γ bank (θ̂, ω̂, raw d̂).
+    pub fn abg(&self) -> &AbgBank {
+        &self.abg
+    }
+    /// The error observer (ê, ρ).
+    pub fn observer(&self) -> &ErrorObserver {
+        &self.obs
+    }
+    /// The last raw estimate d̂ (rad/s²).
+    pub fn raw_estimate(&self) -> &[f64] {
+        &self.raw[..self.n]
+    }
+    /// The last s₁ = ρ + μ_d ê (rad/s).
+    pub fn sliding_variable(&self) -> &[f64] {
+        &self.s1[..self.n]
+    }
+    /// The estimator, if D̂ is not the oracle.
+    pub fn estimator(&self) -> Option<&Estimator> {
+        match &self.source {
+            Source::Est(e) => Some(e),
+            Source::Oracle(_) => None,
+        }
+    }
+}
+
+pub(crate) fn check_input(n: usize, x: &ControlInput<'_>, tau: &[f64]) -> Result<(), Error> {
+    for (what, v) in [
+        ("q_measured", x.q_measured),
+        ("q_d", x.q_d),
+        ("qd_d", x.qd_d),
+        ("qdd_d", x.qdd_d),
+    ] {
+        crate::error::check_vec(what, v, n)?;
+    }
+    crate::error::check_len("tau", tau, n)
+}
+
+impl Controller for PaperController {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn control(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), Error> {
+        let n = self.n;
+        check_input(n, x, tau)?;
+        let mut e = [0.0; MAX_DOF];
+        for j in 0..n {
+            e[j] = x.q_measured[j] - x.q_d[j];
+        }
+        if self.started {
+            self.abg.step(x.q_measured, &self.u_prev);
+            self.obs.step(&e, &self.a_prev);
+        } else {
+            self.abg.start(x.q_measured, x.qd_d);
+            self.obs.reset(&e, &[0.0; MAX_DOF]);
+            self.started = true;
+        }
+        let (mut qh, mut vh, mut v) = ([0.0; MAX_DOF], [0.0; MAX_DOF], [0.0; MAX_DOF]);
+        self.abg.states_into(&mut qh, &mut vh, &mut self.raw);
+        let g = &self.gains;
+        for j in 0..n {
+            let (eh, rho) = (self.obs.e_hat(j), self.obs.rho(j));
+            self.s1[j] = rho + g.mu_d * eh;
+            v[j] = x.qdd_d[j] - g.kd[j] * rho - g.kp[j] * eh;
+        }
+        let mut u = [0.0; MAX_DOF];
+        match &mut self.source {
+            Source::Est(est) => {
+                est.update(
+                    &EstimatorInput {
+                        raw: &self.raw[..n],
+                        s1: &self.s1[..n],
+                    },
+                    &mut self.d_hat,
+                );
+                for j in 0..n {
+                    u[j] = v[j] - self.d_hat[j];
+                }
+                rnea(x.nominal, &mut self.data, &qh[..n], &vh[..n], &u[..n], tau)?;
+            }
+            Source::Oracle(ws) => {
+                let ws = ws.get_or_insert_with(|| PlantWorkspace::new(x.truth.plant()));
+                x.truth.inverse_dynamics(ws, &v[..n], tau)?;
+                x.truth
+                    .disturbance_for_torque(ws, tau, &mut self.d_hat[..n])?;
+                for j in 0..n {
+                    u[j] = v[j] - self.d_hat[j];
+                }
+            }
+        }
+        for j in 0..n {
+            self.u_prev[j] = u[j];
+            self.a_prev[j] = v[j] - x.qdd_d[j];
+        }
+        Ok(())
+    }
+
+    fn estimate(&self) -> Option<&[f64]> {
+        Some(&self.d_hat[..self.n])
+    }
+}

@@ -6,7 +6,7 @@
 //!    θ̂, ω̂ and the raw disturbance estimate d̂ (rad/s²).
 //! 2. Error observer (27) ([`ErrorObserver`]) on e(k) = q_m(k) − q_d(k) with the model
 //!    acceleration a(k−1) = u(k−1) + D̂(k−1) − q̈_d(k−1) → ê (rad), ρ (rad/s).
-//! 3. s₁ = ρ + μ_d ê, the observer form of (30).
+//! 3. s₁ = (ω̂ − q̇_d) + μ_d(θ̂ − q_d), (30) from the α-β-γ estimates (see below).
 //! 4. D̂(k) from the estimator (`none`, `raw`, `bks-smooth`, `bks-adaptive`), or — `oracle`
 //!    only — the true D from the simulator's ground truth (see below).
 //! 5. (26): u = q̈_d − K_d ρ − K_p ê − D̂ (rad/s²).
@@ -24,10 +24,20 @@
 //! L_d = l_d + μ_d = 17/3.
 //!
 //! # Oracle
-//! The `oracle` source feeds in the true D: with v = q̈_d − K_d ρ − K_p ê, it applies the torque
-//! τ for which the true plant's q̈ equals v now (`Truth::inverse_dynamics`), records
-//! D̂ = D(τ) (`Truth::disturbance_for_torque`) and u = v − D̂; so u + D = v exactly at t_k and the
-//! only remaining error is the zero-order hold of τ over the period (first order in T).
+//! The `oracle` source feeds in the true D as the ideal estimator would know it: the exact mean
+//! of D over the last period, D̂(k) = (q̇(t_k) − q̇(t_{k−1}))/T − u(k−1) from the true velocity
+//! (at k = 0 the instantaneous D(t_0) for the computed torque of v), and applies the computed
+//! torque at the true state, τ = M0(q)u + C0(q, q̇)q̇ + G0(q). Using the mean of the last period
+//! rather than the instantaneous D(t_k) keeps the oracle exact in the presence of the plant's
+//! discontinuous Coulomb friction (at q̇ = 0 the instantaneous D is blind to stiction, and a
+//! joint starting at rest sticks). The remaining tracking error is the one-period hold of τ and
+//! D̂, first order in T (tested by halving T).
+//!
+//! # s₁ for the estimators
+//! The estimators' sliding variable is s₁ = (ω̂ − q̇_d) + μ_d(θ̂ − q_d) from the α-β-γ states:
+//! the error observer (27) with the Table 2 gains responds to D − D̂ with a 1.5 s time constant
+//! (pole −l_d = −2/3 s⁻¹), too slow for the restart rules and the adaptive law; the α-β-γ
+//! estimates of e, ė converge within a few periods.
 
 use crate::control::error::{check_positive, ControlError};
 use crate::controller::{ControlInput, Controller};
@@ -172,7 +182,13 @@ impl PaperConfig {
 #[derive(Debug, Clone)]
 enum Source {
     Est(Estimator),
-    Oracle(Box<Option<PlantWorkspace>>),
+    Oracle(Box<OracleState>),
+}
+
+#[derive(Debug, Clone)]
+struct OracleState {
+    ws: Option<PlantWorkspace>,
+    qd_prev: [f64; MAX_DOF],
 }
 
 /// The paper's controller (module docs). Allocation-free per step.
@@ -186,6 +202,7 @@ pub struct PaperController {
     source: Source,
     data: Data,
     started: bool,
+    started_oracle: bool,
     u_prev: [f64; MAX_DOF],
     a_prev: [f64; MAX_DOF],
     d_hat: [f64; MAX_DOF],
@@ -219,7 +236,13 @@ impl PaperController {
         let abg = AbgBank::new(n, cfg.s, dt)?;
         let obs = ErrorObserver::new(&cfg.observer, dt, cfg.observer_input)?;
         let (name, source) = match &cfg.dhat {
-            DhatSource::Oracle => ("oracle", Source::Oracle(Box::new(None))),
+            DhatSource::Oracle => (
+                "oracle",
+                Source::Oracle(Box::new(OracleState {
+                    ws: None,
+                    qd_prev: [0.0; MAX_DOF],
+                })),
+            ),
             DhatSource::Estimator(spec) => {
                 let e = Estimator::new(spec, n, dt)?;
                 let name = match spec {
@@ -240,6 +263,7 @@ impl PaperController {
             source,
             data: Data::new(nominal),
             started: false,
+            started_oracle: false,
             u_prev: [0.0; MAX_DOF],
             a_prev: [0.0; MAX_DOF],
             d_hat: [0.0; MAX_DOF],
@@ -310,7 +334,7 @@ impl Controller for PaperController {
         let g = &self.gains;
         for j in 0..n {
             let (eh, rho) = (self.obs.e_hat(j), self.obs.rho(j));
-            self.s1[j] = rho + g.mu_d * eh;
+            self.s1[j] = (vh[j] - x.qd_d[j]) + g.mu_d * (qh[j] - x.q_d[j]);
             v[j] = x.qdd_d[j] - g.kd[j] * rho - g.kp[j] * eh;
         }
         let mut u = [0.0; MAX_DOF];
@@ -328,14 +352,30 @@ impl Controller for PaperController {
                 }
                 rnea(x.nominal, &mut self.data, &qh[..n], &vh[..n], &u[..n], tau)?;
             }
-            Source::Oracle(ws) => {
-                let ws = ws.get_or_insert_with(|| PlantWorkspace::new(x.truth.plant()));
-                x.truth.inverse_dynamics(ws, &v[..n], tau)?;
-                x.truth
-                    .disturbance_for_torque(ws, tau, &mut self.d_hat[..n])?;
+            Source::Oracle(o) => {
+                let ws =
+                    o.ws.get_or_insert_with(|| PlantWorkspace::new(x.truth.plant()));
+                if self.started_oracle {
+                    for j in 0..n {
+                        self.d_hat[j] = (x.truth.qd[j] - o.qd_prev[j]) / x.dt - self.u_prev[j];
+                    }
+                } else {
+                    x.truth
+                        .disturbance_for_u(ws, &v[..n], &mut self.d_hat[..n])?;
+                    self.started_oracle = true;
+                }
+                o.qd_prev[..n].copy_from_slice(x.truth.qd);
                 for j in 0..n {
                     u[j] = v[j] - self.d_hat[j];
                 }
+                rnea(
+                    x.nominal,
+                    &mut self.data,
+                    x.truth.q,
+                    x.truth.qd,
+                    &u[..n],
+                    tau,
+                )?;
             }
         }
         for j in 0..n {

@@ -62,7 +62,7 @@ pub enum WeightLaw {
 pub struct BksAdaptiveConfig {
     /// The basis' operator (default `OperatorSpec::bks_paper()`).
     pub operator: OperatorSpec,
-    /// Adaptation gain γ (Γ = γI), s⁻² per unit of s₁·Z (default 400).
+    /// Adaptation gain γ (Γ = γI), s⁻² per unit of s₁·Z (default 2000).
     pub gamma: f64,
     /// Weight law (default leakage σ = 0.05 s⁻¹).
     pub law: WeightLaw,
@@ -78,7 +78,7 @@ impl Default for BksAdaptiveConfig {
     fn default() -> Self {
         Self {
             operator: OperatorSpec::bks_paper(),
-            gamma: 400.0,
+            gamma: 2000.0,
             law: WeightLaw::Leakage { sigma: 0.05 },
             window: 250,
             rule: RestartRule::BoundaryLayer { phi: 0.05 },

@@ -1,10 +1,76 @@
-//! Benchmarks: tuning (placeholder until the crate it measures lands).
+//! Benchmarks: observer tuning (SPEC §3). Targets (issue 3): ≤ 100 ns per s-from-λ solve and
+//! ≤ 2 µs for the full design + verification (gains, poles three ways, Jury, DC gain). For scale,
+//! python-control needs ~240 µs to build the transfer function and compute its poles and DC gain.
 #![allow(missing_docs)] // criterion_group! generates undocumented items; bench targets are not library API
-use criterion::{criterion_group, criterion_main, Criterion};
+use bks_observer_tuning::{
+    closed_form_poles, eigenvalue_poles, polynomial_poles, s_from_tracking_index,
+    s_from_tracking_index_paper, verify_poles, AbgObserver, Gains, TransferFunction,
+    PAPER_FORMULA_MAX_LAMBDA,
+};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use std::hint::black_box;
 
-fn placeholder(c: &mut Criterion) {
-    c.bench_function("noop", |b| b.iter(|| std::hint::black_box(1.0_f64) + 1.0));
+const LAMBDAS: [f64; 6] = [1e-12, 1e-6, 729.0 / 3410.0, 10.0, 1e4, 1e12];
+
+fn s_from_lambda(c: &mut Criterion) {
+    let mut g = c.benchmark_group("s_from_lambda");
+    for &l in &LAMBDAS {
+        g.bench_with_input(BenchmarkId::new("stable_newton", l), &l, |b, &l| {
+            b.iter(|| s_from_tracking_index(black_box(l)))
+        });
+        if l <= PAPER_FORMULA_MAX_LAMBDA {
+            // The paper's (53), the reference implementation, timed alongside.
+            g.bench_with_input(BenchmarkId::new("paper_53", l), &l, |b, &l| {
+                b.iter(|| s_from_tracking_index_paper(black_box(l)))
+            });
+        }
+    }
+    g.finish();
 }
 
-criterion_group!(benches, placeholder);
+fn verification(c: &mut Criterion) {
+    let mut g = c.benchmark_group("verification");
+    for &l in &[729.0 / 3410.0, 1e-6, 1e4] {
+        g.bench_with_input(
+            BenchmarkId::new("full_design_and_verify", l),
+            &l,
+            |b, &l| {
+                b.iter(|| {
+                    let gains = Gains::from_tracking_index(black_box(l), 1e-3).unwrap();
+                    let v = verify_poles(&gains);
+                    let dc = TransferFunction::position(&gains).dc_gain();
+                    (v, dc)
+                })
+            },
+        );
+    }
+    let gains = Gains::from_s(0.55, 1e-3).unwrap();
+    g.bench_function("closed_form_poles", |b| {
+        b.iter(|| closed_form_poles(black_box(0.55)))
+    });
+    g.bench_function("eigenvalues_nalgebra", |b| {
+        b.iter(|| eigenvalue_poles(black_box(&gains)))
+    });
+    g.bench_function("roots_of_54", |b| {
+        b.iter(|| polynomial_poles(black_box(&gains)))
+    });
+    g.finish();
+}
+
+fn observer_step(c: &mut Criterion) {
+    let gains = Gains::from_s(0.55, 1e-3).unwrap();
+    let mut g = c.benchmark_group("observer");
+    g.bench_function("step_1000", |b| {
+        let mut obs = AbgObserver::new(gains);
+        b.iter(|| {
+            for k in 0..1000 {
+                obs.step(black_box(k as f64 * 1e-3), black_box(0.5));
+            }
+            obs.residual_acceleration()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, s_from_lambda, verification, observer_step);
 criterion_main!(benches);

@@ -169,3 +169,22 @@ proptest! {
         prop_assert!(relative_error_of_s(l, s) <= S_REL_TOL);
     }
 }
+
+#[test]
+fn extreme_lambdas_stay_in_the_open_interval() {
+    for l in [
+        f64::MIN_POSITIVE,
+        5e-324,
+        1e-300,
+        1e-100,
+        1e100,
+        1e300,
+        f64::MAX,
+    ] {
+        let s = s_from_tracking_index(l).unwrap();
+        assert!(
+            s.is_finite() && s > 0.0 && s < 1.0 || (s == 1.0 && l < 1e-45),
+            "λ = {l:e}: s = {s}"
+        );
+    }
+}

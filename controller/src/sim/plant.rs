@@ -1,0 +1,289 @@
+//! The simulated plant: true model (with friction), nominal model, external τ_d(t), and the
+//! exact lumped disturbance D of (5) in acceleration form.
+//!
+//! **Definition (acceleration form, used throughout the crate).** With the nominal model
+//! (M0, C0, G0, no friction) and a computed torque τ = M0(q)·u + C0(q,q̇)q̇ + G0(q), the plant
+//! (1) gives q̈ = u + D, i.e.
+//!
+//! D(q, q̇, τ, t) := q̈_true − M0(q)⁻¹(τ − C0(q,q̇)q̇ − G0(q)),
+//!
+//! q̈_true = M(q)⁻¹(τ + τ_d(t) − C(q,q̇)q̇ − G(q) − F(q̇)) from the true model. D lumps model
+//! error, friction and τ_d; it depends on the applied τ (equivalently on u) whenever M ≠ M0.
+//! **Torque form:** D_τ := M0(q)·D = M0 q̈_true + C0 q̇ + G0 − τ, N·m.
+
+use crate::dynamics::forward::{cholesky, cholesky_solve, forward_unchecked};
+use crate::dynamics::rnea::rnea_unchecked;
+use crate::error::{check_len, check_vec};
+use crate::noise::VibrationNoise;
+use crate::robot::{Data, Model, MAX_DOF};
+use crate::{disturbance::Disturbance, Error};
+
+const ZEROS: [f64; MAX_DOF] = [0.0; MAX_DOF];
+
+/// True model, nominal model and external torque of one simulation (SPEC §4).
+#[derive(Debug, Clone)]
+pub struct Plant {
+    truth: Model,
+    nominal: Model,
+    disturbance: Disturbance,
+    vibration: Option<VibrationNoise>,
+}
+
+/// Preallocated workspace for the [`Plant`] functions (two [`Data`] and buffers); allocation-free.
+#[derive(Debug, Clone)]
+pub struct PlantWorkspace {
+    pub(crate) truth: Data,
+    pub(crate) nominal: Data,
+    buf: [f64; MAX_DOF],
+}
+
+impl PlantWorkspace {
+    /// A workspace for `plant`.
+    pub fn new(plant: &Plant) -> Self {
+        PlantWorkspace {
+            truth: Data::new(&plant.truth),
+            nominal: Data::new(&plant.nominal),
+            buf: [0.0; MAX_DOF],
+        }
+    }
+}
+
+impl Plant {
+    /// Assembles a plant. `disturbance` and `vibration` must have been built for this DOF.
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`] if the two models differ in DOF.
+    pub fn new(
+        truth: Model,
+        nominal: Model,
+        disturbance: Disturbance,
+        vibration: Option<VibrationNoise>,
+    ) -> Result<Self, Error> {
+        if truth.dof() != nominal.dof() {
+            return Err(Error::WrongLength {
+                what: "nominal model DOF",
+                expected: truth.dof(),
+                got: nominal.dof(),
+            });
+        }
+        Ok(Plant {
+            truth,
+            nominal,
+            disturbance,
+            vibration,
+        })
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.truth.dof()
+    }
+
+    /// The true model (M, C, G, F of (1)).
+    pub fn truth(&self) -> &Model {
+        &self.truth
+    }
+
+    /// The nominal model (M0, C0, G0 of (2); no friction).
+    pub fn nominal(&self) -> &Model {
+        &self.nominal
+    }
+
+    /// The external disturbance case.
+    pub fn disturbance(&self) -> &Disturbance {
+        &self.disturbance
+    }
+
+    /// The vibration noise, if on.
+    pub fn vibration(&self) -> Option<&VibrationNoise> {
+        self.vibration.as_ref()
+    }
+
+    /// External torque τ_d(t) of (1) = disturbance case + vibration noise, N·m, written to `out`
+    /// (n entries). Allocation-free.
+    #[inline]
+    pub fn external_torque(&self, t: f64, out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        self.disturbance.add_torque(t, out);
+        if let Some(v) = &self.vibration {
+            v.add_torque(t, out);
+        }
+    }
+
+    /// True q̈ (rad/s²) under applied τ at time t, inputs unchecked.
+    #[inline]
+    pub(crate) fn accel_unchecked(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        t: f64,
+        qdd: &mut [f64],
+    ) -> Result<(), Error> {
+        let n = self.dof();
+        let mut tt = [0.0; MAX_DOF];
+        self.external_torque(t, &mut tt[..n]);
+        for i in 0..n {
+            tt[i] += tau[i];
+        }
+        forward_unchecked(&self.truth, &mut ws.truth, q, qd, &tt[..n], qdd)
+    }
+
+    /// True acceleration q̈ = M⁻¹(τ + τ_d(t) − Cq̇ − G − F) of (1), rad/s².
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`], [`Error::NonFinite`], [`Error::NotPositiveDefinite`].
+    pub fn true_acceleration(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        t: f64,
+        qdd: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check(q, qd, tau, "tau", qdd)?;
+        self.accel_unchecked(ws, q, qd, tau, t, qdd)
+    }
+
+    fn check(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        x: &[f64],
+        what: &'static str,
+        out: &[f64],
+    ) -> Result<(), Error> {
+        let n = self.dof();
+        check_vec("q", q, n)?;
+        check_vec("qd", qd, n)?;
+        check_vec(what, x, n)?;
+        check_len("output", out, n)
+    }
+
+    /// D from a known true acceleration: D = q̈_true − M0⁻¹(τ − b0); also returns u = M0⁻¹(τ − b0)
+    /// in `u_out`. Inputs unchecked.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn disturbance_from_accel(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd_true: &[f64],
+        d: &mut [f64],
+        u_out: &mut [f64],
+    ) -> Result<(), Error> {
+        let n = self.dof();
+        let nd = &mut ws.nominal;
+        rnea_unchecked(&self.nominal, nd, q, qd, &ZEROS[..n], &mut ws.buf[..n]);
+        for i in 0..n {
+            u_out[i] = tau[i] - ws.buf[i];
+        }
+        crate::dynamics::crba::crba_unchecked(&self.nominal, nd, q);
+        cholesky(&mut nd.mm, n, "nominal mass matrix")?;
+        cholesky_solve(&nd.mm, n, u_out);
+        for i in 0..n {
+            d[i] = qdd_true[i] - u_out[i];
+        }
+        Ok(())
+    }
+
+    /// The lumped disturbance D of (5), acceleration form (module docs), for the applied torque
+    /// τ at state (q, q̇) and time t; rad/s². Allocation-free.
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`], [`Error::NonFinite`], [`Error::NotPositiveDefinite`].
+    pub fn lumped_disturbance(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        t: f64,
+        d: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check(q, qd, tau, "tau", d)?;
+        let n = self.dof();
+        let mut acc = [0.0; MAX_DOF];
+        let mut u = [0.0; MAX_DOF];
+        self.accel_unchecked(ws, q, qd, tau, t, &mut acc[..n])?;
+        self.disturbance_from_accel(ws, q, qd, tau, &acc[..n], d, &mut u[..n])
+    }
+
+    /// D of (5) for the computed-torque input u (rad/s²), i.e. for τ = M0 u + C0 q̇ + G0:
+    /// D = q̈_true(τ) − u. Allocation-free.
+    ///
+    /// # Errors
+    /// As [`Plant::lumped_disturbance`].
+    pub fn lumped_disturbance_for_u(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        u: &[f64],
+        t: f64,
+        d: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check(q, qd, u, "u", d)?;
+        let n = self.dof();
+        let mut tau = [0.0; MAX_DOF];
+        rnea_unchecked(&self.nominal, &mut ws.nominal, q, qd, u, &mut tau[..n]);
+        self.accel_unchecked(ws, q, qd, &tau[..n], t, d)?;
+        for i in 0..n {
+            d[i] -= u[i];
+        }
+        Ok(())
+    }
+
+    /// Torque form D_τ = M0(q)·D = M0 q̈_true + C0 q̇ + G0 − τ (N·m) for the applied τ.
+    /// Allocation-free.
+    ///
+    /// # Errors
+    /// As [`Plant::lumped_disturbance`].
+    pub fn lumped_disturbance_torque(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        t: f64,
+        d_tau: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check(q, qd, tau, "tau", d_tau)?;
+        let n = self.dof();
+        let mut acc = [0.0; MAX_DOF];
+        self.accel_unchecked(ws, q, qd, tau, t, &mut acc[..n])?;
+        rnea_unchecked(&self.nominal, &mut ws.nominal, q, qd, &acc[..n], d_tau);
+        for i in 0..n {
+            d_tau[i] -= tau[i];
+        }
+        Ok(())
+    }
+
+    /// The torque that gives the true acceleration `qdd` at (q, q̇, t):
+    /// τ = M q̈ + C q̇ + G + F − τ_d(t) (true model; the oracle's control law). Allocation-free.
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`], [`Error::NonFinite`].
+    pub fn true_inverse_dynamics(
+        &self,
+        ws: &mut PlantWorkspace,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        t: f64,
+        tau: &mut [f64],
+    ) -> Result<(), Error> {
+        self.check(q, qd, qdd, "qdd", tau)?;
+        let n = self.dof();
+        rnea_unchecked(&self.truth, &mut ws.truth, q, qd, qdd, tau);
+        self.external_torque(t, &mut ws.buf[..n]);
+        for i in 0..n {
+            tau[i] -= ws.buf[i];
+        }
+        Ok(())
+    }
+}

@@ -6,7 +6,9 @@
 //!
 //! Here a, c, s are those of [`AffineResidual`] (θ_i = s_i u_i). Clarabel's form is
 //! min ½zᵀPz + qᵀz s.t. Az + s = b, s ∈ K with K = the nonnegative cone
-//! (`SupportedConeT::NonnegativeConeT`) for every row. The returned parameters are projected
+//! (`SupportedConeT::NonnegativeConeT`) for every row. The LP is solved by constraint exchange
+//! (a subset of grid rows, grown by the worst violators until the whole grid is satisfied;
+//! see `exchange_lp`), which is exact to the solver tolerance and keeps each LP small. The returned parameters are projected
 //! into the box (an interior-point iterate may overshoot a bound by ≈ tolerance·s_i) and the
 //! reported errors are recomputed with the real operator [`crate::Operator::new`] (positive
 //! policy), not taken from the model.
@@ -183,39 +185,8 @@ pub fn solve(
     let upper: Vec<f64> = bounds.iter().zip(s).map(|(b, s)| b.hi / s).collect();
     let lower: Vec<f64> = bounds.iter().zip(s).map(|(b, s)| b.lo / s).collect();
 
-    let (pm, q, am, b, nvar) = match options.objective {
-        Objective::MaxAbs => {
-            let rows = 2 * m + 2 * p;
-            let mut at = Csc::new();
-            for (i, c) in cols.iter().enumerate() {
-                for (g, &v) in c.iter().enumerate() {
-                    at.push(g, v);
-                }
-                for (g, &v) in c.iter().enumerate() {
-                    at.push(m + g, -v);
-                }
-                at.push(2 * m + i, 1.0);
-                at.push(2 * m + p + i, -1.0);
-                at.end_column();
-            }
-            for g in 0..2 * m {
-                at.push(g, -1.0);
-            }
-            at.end_column();
-            let mut b: Vec<f64> = a.iter().map(|v| -v).collect();
-            b.extend_from_slice(a);
-            b.extend_from_slice(&upper);
-            b.extend(lower.iter().map(|v| -v));
-            let mut q = vec![0.0; p + 1];
-            q[p] = 1.0;
-            (
-                CscMatrix::<f64>::zeros((p + 1, p + 1)),
-                q,
-                at.build(rows, p + 1),
-                b,
-                p + 1,
-            )
-        }
+    let (x, obj_val, status, iterations) = match options.objective {
+        Objective::MaxAbs => exchange_lp(model, &lower, &upper, options)?,
         Objective::LeastSquares => {
             let w = 2.0 / m as f64;
             let mut pc = Csc::new();
@@ -230,17 +201,76 @@ pub fn solve(
                 .iter()
                 .map(|c| w * c.iter().zip(a).map(|(x, y)| x * y).sum::<f64>())
                 .collect();
-            let mut at = Csc::new();
-            for i in 0..p {
-                at.push(i, 1.0);
-                at.push(p + i, -1.0);
-                at.end_column();
-            }
-            let mut b = upper.clone();
-            b.extend(lower.iter().map(|v| -v));
-            (pc.build(p, p), q, at.build(2 * p, p), b, p)
+            let (at, b) = box_rows(p, p, &lower, &upper);
+            run(&pc.build(p, p), &q, &at, &b, options)?
         }
     };
+    let mut projection: f64 = 0.0;
+    let params: Vec<f64> = (0..p)
+        .map(|i| {
+            let u = x[i];
+            let uc = u.clamp(lower[i], upper[i]);
+            projection = projection.max((u - uc).abs());
+            (uc * s[i]).clamp(bounds[i].lo, bounds[i].hi)
+        })
+        .collect();
+    let objective = match options.objective {
+        Objective::MaxAbs => x[p],
+        Objective::LeastSquares => obj_val + a.iter().map(|v| v * v).sum::<f64>() / m as f64,
+    };
+    let spec = problem.spec(&params);
+    let (max_abs_error, rms_error) = errors_of(&spec, model)?;
+    Ok(Optimum {
+        params,
+        spec,
+        max_abs_error,
+        rms_error,
+        objective,
+        objective_kind: options.objective,
+        status,
+        iterations,
+        projection,
+    })
+}
+
+/// (max, rms) of L f − f on the model's grid for the positive operator `spec`, with the
+/// model's functional values (so the same F is used for every θ).
+pub fn errors_of(spec: &OperatorSpec, model: &AffineResidual) -> Result<(f64, f64), OptimizeError> {
+    let op = Operator::new(spec.clone())?;
+    let prep = op.prepare_values(model.functional_values())?;
+    let (mut mx, mut ss) = (0.0_f64, 0.0);
+    for (&x, &fx) in model.grid().iter().zip(model.target_values()) {
+        let e = prep.eval(x)? - fx;
+        mx = mx.max(e.abs());
+        ss += e * e;
+    }
+    Ok((mx, (ss / model.grid().len() as f64).sqrt()))
+}
+
+/// The 2p box rows u_i ≤ upper_i, −u_i ≤ −lower_i on the first p of `ncols` variables.
+fn box_rows(p: usize, ncols: usize, lower: &[f64], upper: &[f64]) -> (CscMatrix<f64>, Vec<f64>) {
+    let mut at = Csc::new();
+    for i in 0..ncols {
+        if i < p {
+            at.push(i, 1.0);
+            at.push(p + i, -1.0);
+        }
+        at.end_column();
+    }
+    let mut b = upper.to_vec();
+    b.extend(lower.iter().map(|v| -v));
+    (at.build(2 * p, ncols), b)
+}
+
+/// One clarabel solve with every row in the nonnegative cone; returns (x, objective, status,
+/// iterations) or the typed failure.
+fn run(
+    pm: &CscMatrix<f64>,
+    q: &[f64],
+    am: &CscMatrix<f64>,
+    b: &[f64],
+    options: &SolveOptions,
+) -> Result<(Vec<f64>, f64, SolveStatus, u32), OptimizeError> {
     let cones = [SupportedConeT::NonnegativeConeT(b.len())];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
@@ -250,7 +280,7 @@ pub fn solve(
         .tol_feas(options.tolerance)
         .build()
         .map_err(|e| OptimizeError::Setup(e.to_string()))?;
-    let mut solver = DefaultSolver::new(&pm, &q, &am, &b, &cones, settings)
+    let mut solver = DefaultSolver::new(pm, q, am, b, &cones, settings)
         .map_err(|e| OptimizeError::Setup(e.to_string()))?;
     solver.solve();
     let sol = &solver.solution;
@@ -269,45 +299,97 @@ pub fn solve(
             })
         }
     };
-    debug_assert_eq!(sol.x.len(), nvar);
-    let mut projection: f64 = 0.0;
-    let params: Vec<f64> = (0..p)
-        .map(|i| {
-            let u = sol.x[i];
-            let uc = u.clamp(lower[i], upper[i]);
-            projection = projection.max((u - uc).abs());
-            (uc * s[i]).clamp(bounds[i].lo, bounds[i].hi)
-        })
-        .collect();
-    let objective = match options.objective {
-        Objective::MaxAbs => sol.x[p],
-        Objective::LeastSquares => sol.obj_val + a.iter().map(|v| v * v).sum::<f64>() / m as f64,
-    };
-    let spec = problem.spec(&params);
-    let (max_abs_error, rms_error) = errors_of(&spec, model)?;
-    Ok(Optimum {
-        params,
-        spec,
-        max_abs_error,
-        rms_error,
-        objective,
-        objective_kind: options.objective,
-        status,
-        iterations: sol.iterations,
-        projection,
-    })
+    Ok((sol.x.clone(), sol.obj_val, status, sol.iterations))
 }
 
-/// (max, rms) of L f − f on the model's grid for the positive operator `spec`, with the
-/// model's functional values (so the same F is used for every θ).
-pub fn errors_of(spec: &OperatorSpec, model: &AffineResidual) -> Result<(f64, f64), OptimizeError> {
-    let op = Operator::new(spec.clone())?;
-    let prep = op.prepare_values(model.functional_values())?;
-    let (mut mx, mut ss) = (0.0_f64, 0.0);
-    for (&x, &fx) in model.grid().iter().zip(model.target_values()) {
-        let e = prep.eval(x)? - fx;
-        mx = mx.max(e.abs());
-        ss += e * e;
+/// Initial number of grid rows of the exchange LP (at least 8 per variable).
+const EXCHANGE_START: usize = 128;
+/// Maximum exchange rounds before [`OptimizeError::SolverFailed`].
+const EXCHANGE_ROUNDS: usize = 50;
+
+/// The max-abs LP by constraint exchange: solve on a subset S of the grid, evaluate the
+/// residual on the whole grid, add the worst violators, repeat. The LP on S is a relaxation
+/// (t*_S ≤ t*), so once max_g |r_g(u_S)| ≤ t*_S (1 + 10 tol) + 10 tol the iterate is optimal
+/// for the whole grid to that accuracy. Each LP has |S| ≪ M dense rows (the full 2M-row LP
+/// with dense columns makes the sparse KKT factorisation of clarabel slow).
+fn exchange_lp(
+    model: &AffineResidual,
+    lower: &[f64],
+    upper: &[f64],
+    options: &SolveOptions,
+) -> Result<(Vec<f64>, f64, SolveStatus, u32), OptimizeError> {
+    let cols = model.columns();
+    let a = model.base();
+    let (m, p) = (a.len(), cols.len());
+    let start = EXCHANGE_START.max(8 * (p + 1)).min(m);
+    let mut active: Vec<usize> = (0..start)
+        .map(|k| {
+            if start == 1 {
+                0
+            } else {
+                k * (m - 1) / (start - 1)
+            }
+        })
+        .collect();
+    active.dedup();
+    let mut in_set = vec![false; m];
+    for &g in &active {
+        in_set[g] = true;
     }
-    Ok((mx, (ss / model.grid().len() as f64).sqrt()))
+    let mut iterations = 0;
+    let mut worst = SolveStatus::Solved;
+    for _ in 0..EXCHANGE_ROUNDS {
+        let k = active.len();
+        let rows = 2 * k + 2 * p;
+        let mut at = Csc::new();
+        for (i, c) in cols.iter().enumerate() {
+            for (r, &g) in active.iter().enumerate() {
+                at.push(r, c[g]);
+            }
+            for (r, &g) in active.iter().enumerate() {
+                at.push(k + r, -c[g]);
+            }
+            at.push(2 * k + i, 1.0);
+            at.push(2 * k + p + i, -1.0);
+            at.end_column();
+        }
+        for r in 0..2 * k {
+            at.push(r, -1.0);
+        }
+        at.end_column();
+        let mut b: Vec<f64> = active.iter().map(|&g| -a[g]).collect();
+        b.extend(active.iter().map(|&g| a[g]));
+        b.extend_from_slice(upper);
+        b.extend(lower.iter().map(|v| -v));
+        let mut q = vec![0.0; p + 1];
+        q[p] = 1.0;
+        let pm = CscMatrix::<f64>::zeros((p + 1, p + 1));
+        let (x, obj, status, it) = run(&pm, &q, &at.build(rows, p + 1), &b, options)?;
+        iterations += it;
+        if status == SolveStatus::AlmostSolved {
+            worst = status;
+        }
+        let t = x[p];
+        let u: Vec<f64> = (0..p).map(|i| x[i].clamp(lower[i], upper[i])).collect();
+        let slack = 10.0 * options.tolerance * (1.0 + t.abs());
+        let mut viol: Vec<(f64, usize)> = (0..m)
+            .filter(|&g| !in_set[g])
+            .filter_map(|g| {
+                let r: f64 = a[g] + cols.iter().zip(&u).map(|(c, ui)| c[g] * ui).sum::<f64>();
+                (r.abs() > t + slack).then_some((r.abs(), g))
+            })
+            .collect();
+        if viol.is_empty() {
+            return Ok((x, obj, worst, iterations));
+        }
+        viol.sort_by(|x, y| y.0.total_cmp(&x.0));
+        for &(_, g) in viol.iter().take(4 * (p + 1)) {
+            in_set[g] = true;
+            active.push(g);
+        }
+    }
+    Err(OptimizeError::SolverFailed {
+        status: "exchange did not converge".into(),
+        iterations,
+    })
 }

@@ -67,6 +67,7 @@ pub mod noise;
 pub mod nominal;
 pub mod observer;
 pub mod robot;
+pub mod servo;
 pub mod sim;
 pub mod trajectory;
 

@@ -1,0 +1,81 @@
+//! The two-mass servo joint of the paper's sections 3.3 and 4.3 (SPEC §3 last bullet, §4, §5 C4/C5).
+//!
+//! * [`plant`] — the two-mass plant (motor J₁, b₁; load J₂, b₂; shaft K_s, c_s), integrated with
+//!   RK4 at a step finer than the observer step: [`TwoMassParams`], [`TwoMassPlant`].
+//! * [`observer_chain`] — the paper's observer chain (44)–(48): motor-side α-β-γ with known input,
+//!   T̂_s from (45), the shaft equation (48) by exact (ZOH) discretisation, load-side α-β-γ with
+//!   known input, T̂_L from (47): [`ObserverChain`].
+//! * [`eso`] — the baseline: Gao's bandwidth-tuned linear extended-state observer, discretised as a
+//!   current estimator with the continuous poles −ω_o mapped to z = e^{−ω_o T}: [`Eso`].
+//! * [`noise`] — seeded band-limited torque noise (multisine) and encoder noise.
+//! * [`experiment`] — the C4/C5 experiment: start-up from rest, a load-torque pulse, optional
+//!   vibration noise; [`run`] returns time series and RMS summaries of both observers.
+//!
+//! All torques are **motor-referred** (N·m at the motor shaft), all angles are motor-side radians
+//! (load angle × gear ratio), see [`TwoMassParams`]. Errors are [`ServoError`].
+
+pub mod eso;
+pub mod experiment;
+pub mod noise;
+pub mod observer_chain;
+pub mod plant;
+
+pub use eso::Eso;
+pub use experiment::{
+    pulse, run, ErrorSummary, EstimateTrace, ObserverErrors, RmsErrors, ServoExperiment, ServoRun,
+    TruthTrace,
+};
+pub use noise::{BandLimitedNoise, EncoderNoise, NOISE_COMPONENTS};
+pub use observer_chain::{ChainEstimate, ObserverChain};
+pub use plant::{TwoMassParams, TwoMassPlant, TwoMassState};
+
+/// Every failure of the servo-joint module (DESIGN §4: typed, numeric payloads).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ServoError {
+    /// A parameter is outside its allowed range (validated at construction, never clamped).
+    #[error("servo parameter {what} = {value}; allowed: {allowed}")]
+    InvalidParameter {
+        /// Which parameter.
+        what: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The α-β-γ gains could not be built (s outside (0, 1) or a bad sampling period).
+    #[error("observer gains: {0}")]
+    Gains(#[from] bks_observer_tuning::Error),
+    /// The simulated plant state became non-finite.
+    #[error("servo simulation diverged at t = {t} s")]
+    Diverged {
+        /// Simulation time of the failed check, s.
+        t: f64,
+    },
+}
+
+/// Checks `value` is finite and strictly positive.
+pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ServoError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ServoError::InvalidParameter {
+            what,
+            value,
+            allowed: "finite, > 0",
+        })
+    }
+}
+
+/// Checks `value` is finite and ≥ 0.
+pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ServoError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ServoError::InvalidParameter {
+            what,
+            value,
+            allowed: "finite, >= 0",
+        })
+    }
+}

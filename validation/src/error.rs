@@ -72,6 +72,14 @@ pub enum ValidationError {
         /// The operating system's message.
         message: String,
     },
+    /// A component crate (operators, observer-tuning, controller) reported an error.
+    #[error("{component}: {message}")]
+    Component {
+        /// Which component and call.
+        component: String,
+        /// Its error message.
+        message: String,
+    },
     /// A figure or table could not be built from the data given.
     #[error("{what}: {message}")]
     Report {
@@ -113,3 +121,13 @@ impl ScenarioError {
 
 /// Shorthand for results of this crate.
 pub type Result<T, E = ValidationError> = std::result::Result<T, E>;
+
+impl ValidationError {
+    /// Wraps a component crate's error.
+    pub fn component(component: &str, e: impl std::fmt::Display) -> Self {
+        ValidationError::Component {
+            component: component.into(),
+            message: e.to_string(),
+        }
+    }
+}

@@ -14,6 +14,8 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 pub mod manipulator;
+pub mod observer;
+pub mod operators;
 pub mod record;
 
 /// How much to run.
@@ -92,16 +94,12 @@ fn missing(ids: &[&str], component: &str) -> Part {
     p
 }
 
-fn table1(_cfg: &SuiteConfig) -> Result<Part> {
-    Ok(missing(&["C1"], "operators (Table 1 procedure)"))
+fn operators_c1_c7(cfg: &SuiteConfig) -> Result<Part> {
+    operators::run(cfg.quick)
 }
 
-fn observer(_cfg: &SuiteConfig) -> Result<Part> {
-    Ok(missing(&["C6"], "observer-tuning"))
-}
-
-fn moments(_cfg: &SuiteConfig) -> Result<Part> {
-    Ok(missing(&["C7"], "operators (BKS moments)"))
+fn observer_c6(cfg: &SuiteConfig) -> Result<Part> {
+    observer::run(cfg.quick)
 }
 
 fn manipulator(_cfg: &SuiteConfig) -> Result<Part> {
@@ -115,10 +113,9 @@ fn servo(_cfg: &SuiteConfig) -> Result<Part> {
     Ok(missing(&["C4", "C5"], "controller (two-mass servo joint)"))
 }
 
-const EXPERIMENTS: [Experiment; 5] = [
-    ("table1", table1),
-    ("observer", observer),
-    ("moments", moments),
+const EXPERIMENTS: [Experiment; 4] = [
+    ("operators", operators_c1_c7),
+    ("observer", observer_c6),
     ("manipulator", manipulator),
     ("servo", servo),
 ];

@@ -79,7 +79,11 @@ fn summary_matches_an_independent_recomputation() {
         assert!(close(errs.load_position, lp) && close(errs.load_velocity, lv));
         assert!(close(errs.load_torque, lt) && close(errs.motor_position, mp));
     };
-    for (errs, tr) in [(&r.summary.proposed, &r.proposed), (&r.summary.eso, &r.eso)] {
+    for (errs, tr) in [
+        (&r.summary.proposed, &r.proposed),
+        (&r.summary.eso, &r.eso),
+        (&r.summary.eso_static_compliance, &r.eso_static_compliance),
+    ] {
         check(&errs.whole, tr, 0.0, e.duration);
         check(&errs.startup, tr, 0.0, e.startup_interval);
         check(&errs.disturbance_window, tr, 0.6, 1.0);
@@ -231,5 +235,68 @@ fn c4_c5_numbers() {
         );
         print_errors("proposed", &s.proposed);
         print_errors("ESO", &s.eso);
+        print_errors("ESO+K_s", &s.eso_static_compliance);
+    }
+}
+
+/// Where the C5 errors come from and how they move with s and ω_o:
+/// `cargo test -p bks-controller --test servo_experiment sweep -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn sweep_noise_sources_s_and_bandwidth() {
+    let line = |label: &str, e: ServoExperiment| {
+        let r = run(&e).unwrap();
+        let (p, q) = (&r.summary.proposed, &r.summary.eso);
+        println!(
+            "{label:<34} w_o {:>6.1} | T_L whole/start/window: chain {:.3e} {:.3e} {:.3e}  ESO {:.3e} {:.3e} {:.3e} | omega_l whole: chain {:.3e} ESO {:.3e} | theta_l whole: chain {:.3e} ESO {:.3e}",
+            r.summary.eso_bandwidth,
+            p.whole.load_torque, p.startup.load_torque, p.disturbance_window.load_torque,
+            q.whole.load_torque, q.startup.load_torque, q.disturbance_window.load_torque,
+            p.whole.load_velocity, q.whole.load_velocity, p.whole.load_position, q.whole.load_position,
+        );
+    };
+    let c5 = ServoExperiment::c5();
+    line(
+        "C5 encoder noise only",
+        ServoExperiment {
+            torque_noise_sigma: 0.0,
+            ..c5.clone()
+        },
+    );
+    line(
+        "C5 vibration only",
+        ServoExperiment {
+            encoder_noise_sigma: 0.0,
+            ..c5.clone()
+        },
+    );
+    for s in [0.3, 0.55, 0.7, 0.8, 0.9] {
+        line(
+            &format!("C4 s = {s} (ESO pole-matched)"),
+            ServoExperiment {
+                s,
+                ..ServoExperiment::c4()
+            },
+        );
+        line(
+            &format!("C5 s = {s} (ESO pole-matched)"),
+            ServoExperiment { s, ..c5.clone() },
+        );
+    }
+    for w in [100.0, 200.0, 299.0, 600.0, 1000.0] {
+        line(
+            &format!("C4 s = 0.55, ESO w_o = {w}"),
+            ServoExperiment {
+                eso_bandwidth: Some(w),
+                ..ServoExperiment::c4()
+            },
+        );
+        line(
+            &format!("C5 s = 0.55, ESO w_o = {w}"),
+            ServoExperiment {
+                eso_bandwidth: Some(w),
+                ..c5.clone()
+            },
+        );
     }
 }

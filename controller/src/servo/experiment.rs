@@ -37,7 +37,9 @@
 //! run [0, duration], the start-up interval [0, `startup_interval`] (default 0.5 s) and the
 //! disturbance window [t0, t1] = [6, 8] s. The ESO's load estimates are its rigid-body ones
 //! (θ̂_l = z₁, ω̂_l = z₂); its motor-side errors are reported too, to separate estimator quality
-//! from the missing shaft model.
+//! from the missing shaft model. A third column, `eso_static_compliance`, gives the ESO the shaft
+//! stiffness the chain uses: θ̂_l = z₁ − (T̂_L + b₂z₂)/K_s (static deflection), ω̂_l = z₂, same
+//! T̂_L — so that a position advantage of the chain can be attributed to its shaft model.
 
 use super::eso::Eso;
 use super::noise::{BandLimitedNoise, EncoderNoise};
@@ -299,6 +301,8 @@ pub struct ErrorSummary {
     pub proposed: ObserverErrors,
     /// The ESO baseline.
     pub eso: ObserverErrors,
+    /// The ESO with the static shaft deflection removed from its load angle (module docs).
+    pub eso_static_compliance: ObserverErrors,
     /// The chain's s.
     pub s: f64,
     /// The ESO bandwidth used, rad/s.
@@ -324,6 +328,8 @@ pub struct ServoRun {
     pub proposed: EstimateTrace,
     /// The ESO's estimates.
     pub eso: EstimateTrace,
+    /// The ESO's estimates with the static shaft deflection (module docs).
+    pub eso_static_compliance: EstimateTrace,
     /// RMS errors.
     pub summary: ErrorSummary,
 }
@@ -446,6 +452,7 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         },
         proposed: EstimateTrace::with_capacity(cap),
         eso: EstimateTrace::with_capacity(cap),
+        eso_static_compliance: EstimateTrace::with_capacity(cap),
         summary: ErrorSummary::default(),
     };
 
@@ -504,10 +511,17 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
             eso.velocity(),
             eso.load_torque(),
         );
+        let (z1, z2, tl_hat) = (eso.position(), eso.velocity(), eso.load_torque());
+        let static_load = z1 - (tl_hat + p.b2 * z2) / p.ks;
+        out.eso_static_compliance
+            .push(z1, z2, static_load, z2, tl_hat);
     }
     out.summary = ErrorSummary {
         proposed: out.proposed.summary(&out.truth, &out.time, exp),
         eso: out.eso.summary(&out.truth, &out.time, exp),
+        eso_static_compliance: out
+            .eso_static_compliance
+            .summary(&out.truth, &out.time, exp),
         s: exp.s,
         eso_bandwidth: omega_o,
         startup_interval: [0.0, exp.startup_interval],

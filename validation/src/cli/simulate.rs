@@ -1,14 +1,206 @@
-//! `bks simulate` (DESIGN §3). Not implemented yet.
+//! `bks simulate` (DESIGN §3): one closed-loop run of a controller on a scenario.
+//!
+//! `bks simulate (--scenario FILE | --case 1..4) [--controller NAME] [--noise] [--duration S]
+//! [--json]`
+//!
+//! * `--scenario FILE`: a controller-crate `Scenario` TOML (errors name file, line and key);
+//!   `--case N`: the SPEC §4 reference run (PUMA 560, 10 s, 1 kHz, RK4 0.5 ms, nominal ±20 %,
+//!   friction on) with disturbance case N.
+//! * `--controller NAME` ∈ pd, raw, bks-smooth (default), bks-adaptive, tdo-smc, ndob, oracle
+//!   (`bks_controller::build_controller`).
+//! * `--noise`: vibration torque noise and position measurement noise on (SPEC §4.3).
+//! * `--duration S`: overrides the horizon (s; a positive multiple of the control period).
+//!
+//! Metrics, per joint, from the recording at every control step, with e = q − q_d (rad):
+//! `rms_error`, `max_error` (whole run); `window_rms_error` over the disturbance window
+//! [t0, t1 + 0.5 s) (the pulse support plus a 0.5 s recovery tail, clipped to the run; case 0:
+//! [0.5, 0.75]·horizon; `null` if the run ends before the window); `estimation_rms_error` =
+//! RMS of D̂ − D (rad/s², acceleration form) over the whole run; `settling_time_s` after
+//! start-up (search window [0, min(3 s, horizon)), band 2 % of |e(0)| with a 1e-4 rad floor;
+//! `null` = did not settle); `effort` = ∫τ² dt (N²·m²·s); `chattering` = total variation of τ
+//! per second (N·m/s). `wall_time_s` = wall-clock time of the simulation including control.
+
+use super::common::print_json;
+use anyhow::{bail, Context, Result};
+use bks_controller::disturbance::DisturbanceSpec;
+use bks_controller::sim::Signal;
+use bks_controller::{build_controller, Controller, Recording, Scenario, CONTROLLER_NAMES};
+use serde_json::{json, Value};
+use std::path::PathBuf;
 
 /// Arguments of `bks simulate`.
 #[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("source").multiple(false).args(["scenario", "case"])))]
 pub struct Args {
+    /// Scenario TOML file.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// SPEC §4 disturbance case on the reference run.
+    #[arg(long, value_name = "1..4", value_parser = clap::value_parser!(u8).range(1..=4))]
+    pub case: Option<u8>,
+    /// Controller name.
+    #[arg(long, value_name = "NAME", default_value = "bks-smooth", value_parser = clap::builder::PossibleValuesParser::new(CONTROLLER_NAMES))]
+    pub controller: String,
+    /// Vibration torque noise and measurement noise on.
+    #[arg(long)]
+    pub noise: bool,
+    /// Horizon override, s.
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
 }
 
+/// Settling search window end (s) and disturbance-window recovery tail (s).
+const STARTUP_END_S: f64 = 3.0;
+const RECOVERY_S: f64 = 0.5;
+
+fn scenario(args: &Args) -> Result<Scenario> {
+    let mut s = match (&args.scenario, args.case) {
+        (Some(path), _) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("--scenario {}: cannot read", path.display()))?;
+            crate::scenario::parse_unchecked::<Scenario>(&text, path)?
+        }
+        (None, Some(case)) => Scenario {
+            disturbance: DisturbanceSpec::case(case),
+            ..Scenario::default()
+        },
+        (None, None) => bail!("one of --scenario FILE or --case 1..4 is required"),
+    };
+    if args.noise {
+        s.noise.vibration = true;
+        s.noise.measurement = true;
+    }
+    if let Some(d) = args.duration {
+        if !(d.is_finite() && d > 0.0) {
+            bail!("--duration {d}: allowed: a finite duration > 0 s");
+        }
+        s.duration = d;
+    }
+    Ok(s)
+}
+
+fn columns(rec: &Recording, s: Signal) -> Vec<Vec<f64>> {
+    (0..rec.dof()).map(|j| rec.joint(s, j).collect()).collect()
+}
+
+fn null_or(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, |x| json!(x))
+}
+
+/// Per-joint metrics of one recording (module docs), as a JSON object.
+pub fn metrics_json(rec: &Recording, window: [f64; 2], horizon: f64) -> Result<Value> {
+    use crate::metrics::{self, SettlingBand, Window};
+    let t = rec.times();
+    let n = rec.dof();
+    let (q, qd) = (columns(rec, Signal::Q), columns(rec, Signal::QDesired));
+    let tau = columns(rec, Signal::Tau);
+    let (d, dh) = (columns(rec, Signal::D), columns(rec, Signal::DHat));
+    let win = Window::new(window[0], (window[1] + RECOVERY_S).min(horizon + 1e-9)).ok();
+    let startup = Window::new(0.0, STARTUP_END_S.min(horizon))?;
+    let duration = (t[t.len() - 1] - t[0]).max(f64::MIN_POSITIVE);
+    let mut out: [Vec<Value>; 7] = Default::default();
+    for j in 0..n {
+        let e: Vec<f64> = q[j].iter().zip(&qd[j]).map(|(a, b)| a - b).collect();
+        out[0].push(json!(metrics::rms_in(t, &e, Window::ALL)?));
+        out[1].push(json!(metrics::max_abs_in(t, &e, Window::ALL)?));
+        let w = win.filter(|w| w.range(t).is_ok());
+        out[2].push(null_or(w.map(|w| metrics::rms_in(t, &e, w)).transpose()?));
+        let est = if rec.has_estimate() {
+            Some(metrics::estimation_rms_in(t, &d[j], &dh[j], Window::ALL)?)
+        } else {
+            None
+        };
+        out[3].push(null_or(est));
+        out[4].push(null_or(metrics::settling_time(
+            t,
+            &e,
+            startup,
+            SettlingBand::DEFAULT,
+        )?));
+        out[5].push(json!(metrics::integral_sq_in(t, &tau[j], Window::ALL)?));
+        out[6].push(json!(
+            metrics::total_variation_in(t, &tau[j], Window::ALL)? / duration
+        ));
+    }
+    let [rms, max, wrms, est, settle, effort, chat] = out;
+    Ok(json!({
+        "rms_error": rms,
+        "max_error": max,
+        "window_rms_error": wrms,
+        "estimation_rms_error": est,
+        "settling_time_s": settle,
+        "effort": effort,
+        "chattering": chat,
+    }))
+}
+
 /// Runs `bks simulate`.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`bks simulate` is not implemented yet")
+pub fn run(args: &Args) -> Result<()> {
+    let sc = scenario(args)?;
+    let mut sim = sc.build().map_err(|e| anyhow::anyhow!("scenario: {e}"))?;
+    let mut ctl = build_controller(&args.controller, sim.plant().nominal(), sc.control_dt)
+        .map_err(|e| anyhow::anyhow!("--controller {}: {e}", args.controller))?;
+    let case = sim.plant().disturbance().case();
+    let window = if case == 0 {
+        [0.5 * sc.duration, 0.75 * sc.duration]
+    } else {
+        sim.plant().disturbance().window()
+    };
+    let start = std::time::Instant::now();
+    sim.run(&mut ctl)
+        .map_err(|e| anyhow::anyhow!("simulation with --controller {}: {e}", ctl.name()))?;
+    let wall = start.elapsed().as_secs_f64();
+    let rec = sim.into_recording();
+    let metrics = metrics_json(&rec, window, sc.duration)?;
+    if args.json {
+        return print_json(&json!({
+            "case": case,
+            "controller": args.controller,
+            "noise": args.noise,
+            "duration_s": sc.duration,
+            "disturbance_window_s": if window[0] < sc.duration { json!([window[0], (window[1] + RECOVERY_S).min(sc.duration)]) } else { Value::Null },
+            "metrics": metrics,
+            "wall_time_s": wall,
+        }));
+    }
+    println!(
+        "bks simulate: case {case}, controller {}, noise {}, {} s, wall time {:.3} s",
+        args.controller,
+        if args.noise { "on" } else { "off" },
+        sc.duration,
+        wall
+    );
+    println!(
+        "{:<22}{}",
+        "metric",
+        (1..=rec.dof())
+            .map(|j| format!("{:>12}", format!("joint {j}")))
+            .collect::<String>()
+    );
+    for key in [
+        "rms_error",
+        "max_error",
+        "window_rms_error",
+        "estimation_rms_error",
+        "settling_time_s",
+        "effort",
+        "chattering",
+    ] {
+        let row: String = metrics[key]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .map(|v| {
+                        v.as_f64()
+                            .map_or(format!("{:>12}", "—"), |x| format!("{x:>12.4e}"))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        println!("{key:<22}{row}");
+    }
+    Ok(())
 }

@@ -117,7 +117,8 @@ impl Functional {
         self.len() == 0
     }
 
-    /// F_k of `f` into `out` (length [`Self::len`]).
+    /// F_k of `f` into `out` (length [`Self::len`]). A cell that has collapsed to a point in
+    /// f64 (width below the spacing of floats, e.g. q-cells near 1 for q ≪ 1) uses f there.
     pub fn apply<T: Target + ?Sized>(&self, f: &T, out: &mut [f64]) -> Result<()> {
         if out.len() != self.len() {
             return Err(Error::BufferLength {
@@ -134,7 +135,13 @@ impl Functional {
             }
             Functional::Cells(c) => {
                 for (o, &(lo, hi)) in out.iter_mut().zip(c) {
-                    *o = f.cell_mean(lo, hi)?;
+                    // A cell narrower than the f64 spacing (q-cells near 1 for small q) has
+                    // collapsed to a point; its mean is then f there (the limit of the mean).
+                    *o = if hi > lo {
+                        f.cell_mean(lo, hi)?
+                    } else {
+                        f.value(lo)?
+                    };
                 }
             }
         }

@@ -1,1 +1,305 @@
-//! Moments (SPEC §2.3).
+//! Moments K(e_k; x), k = 0..4 (SPEC §2.3), computed two independent ways:
+//! (a) [`applied`]: the operator applied to e_k with exact cell integrals ([`Monomial`]) through
+//!     the whole prepare/evaluate path;
+//! (b) [`closed_form`]: closed forms. For the Bernstein-type operators the coefficient G_j of e_k
+//!     is a polynomial P(j) in the index j; with the factorial moments Σ_j β_j(x) j^{(r)}
+//!     (= d^{(r)} x^r for Bernstein of degree d, d^{(r)} Π_{v<r}(x+va)/(1+va) for Pólya) and
+//!     Stirling numbers of the second kind, Σ_j β_j P(j) is a closed polynomial in x. This gives
+//!     the SPEC formulas for KS (e0..e3, and e4), α-BK (e1, e2, and beyond), λ-BK (e1 with the
+//!     boundary terms x^{n+1}, (1−x)^{n+1}), Bernstein and Stancu–Pólya–Schurer. BKS uses the
+//!     SPEC's Σ_j b_{j,n}(x) G_j[e_k] with F_j[e_k] = Δ_{j,k}/((k+1)N^k). q-BK has closed forms
+//!     for k ≤ 2 (derived from Σ p_k [k]_q = [n]x, Σ p_k [k]_q² = [n]²x² + [n]x(1−x)); k = 3, 4
+//!     report `None`.
+
+use crate::basis::{bernstein, binom};
+use crate::error::{check_x, Result};
+use crate::functional::{q_int, Monomial};
+use crate::operator::{Operator, OperatorSpec};
+
+/// Highest moment order reported by [`table`].
+pub const MAX_K: u32 = 4;
+
+/// (a) K(e_k; x) by applying the operator to e_k (exact cell means).
+pub fn applied(op: &Operator, k: u32, x: f64) -> Result<f64> {
+    check_x(x)?;
+    op.prepare(&Monomial { k, shift: 0.0 })?.eval(x)
+}
+
+/// Central moment K((t − x)^k; x) by applying the operator to (t − x)^k (exact cell means).
+pub fn central_applied(op: &Operator, k: u32, x: f64) -> Result<f64> {
+    check_x(x)?;
+    op.prepare(&Monomial { k, shift: x })?.eval(x)
+}
+
+/// One row of the moment table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MomentRow {
+    /// Order k.
+    pub k: u32,
+    /// (a) applied.
+    pub applied: f64,
+    /// (b) closed form (None where none is implemented: q-BK k ≥ 3).
+    pub closed_form: Option<f64>,
+}
+
+/// K(e_k; x), k = 0..=[`MAX_K`], applied and closed form.
+pub fn table(op: &Operator, x: f64) -> Result<Vec<MomentRow>> {
+    (0..=MAX_K)
+        .map(|k| {
+            Ok(MomentRow {
+                k,
+                applied: applied(op, k, x)?,
+                closed_form: closed_form(op, k, x)?,
+            })
+        })
+        .collect()
+}
+
+/// The second central moment μ2(x) in closed form: SPEC's
+/// [n x(1−x) + ((β+1)x − a − ½)² + 1/12]/N² for BK/KS, otherwise e2 − 2x e1 + x² from the closed
+/// forms (None if unavailable).
+pub fn central2_closed_form(op: &Operator, x: f64) -> Result<Option<f64>> {
+    check_x(x)?;
+    let ks = match op.spec() {
+        OperatorSpec::Bk { n } => Some((*n, 0.0, 0.0)),
+        OperatorSpec::Ks {
+            n,
+            stancu_a,
+            stancu_b,
+        } => Some((*n, *stancu_a, *stancu_b)),
+        _ => None,
+    };
+    if let Some((n, a, b)) = ks {
+        let nf = n as f64;
+        let big_n = nf + b + 1.0;
+        let t = (b + 1.0) * x - a - 0.5;
+        return Ok(Some(
+            (nf * x * (1.0 - x) + t * t + 1.0 / 12.0) / (big_n * big_n),
+        ));
+    }
+    let e1 = closed_form(op, 1, x)?;
+    let e2 = closed_form(op, 2, x)?;
+    Ok(match (e1, e2) {
+        (Some(e1), Some(e2)) => Some(e2 - 2.0 * x * e1 + x * x),
+        _ => None,
+    })
+}
+
+// ---------------------------------------------------------------- polynomials in j
+
+type Poly = Vec<f64>;
+
+fn p_add(a: &Poly, b: &Poly) -> Poly {
+    let mut c = vec![0.0; a.len().max(b.len())];
+    for (i, v) in a.iter().enumerate() {
+        c[i] += v;
+    }
+    for (i, v) in b.iter().enumerate() {
+        c[i] += v;
+    }
+    c
+}
+fn p_scale(a: &Poly, s: f64) -> Poly {
+    a.iter().map(|v| v * s).collect()
+}
+fn p_mul(a: &Poly, b: &Poly) -> Poly {
+    let mut c = vec![0.0; a.len() + b.len() - 1];
+    for (i, u) in a.iter().enumerate() {
+        for (j, v) in b.iter().enumerate() {
+            c[i + j] += u * v;
+        }
+    }
+    c
+}
+/// p(j + c).
+fn p_shift(a: &Poly, c: f64) -> Poly {
+    let mut r: Poly = vec![0.0];
+    for &coef in a.iter().rev() {
+        r = p_add(&p_mul(&r, &vec![c, 1.0]), &vec![coef]);
+    }
+    r
+}
+fn p_eval(a: &Poly, j: f64) -> f64 {
+    a.iter().rev().fold(0.0, |s, c| s * j + c)
+}
+/// ((j + c)/s)^k.
+fn p_affine_pow(c: f64, s: f64, k: u32) -> Poly {
+    let base = vec![c / s, 1.0 / s];
+    (0..k).fold(vec![1.0], |acc, _| p_mul(&acc, &base))
+}
+
+/// Stirling numbers of the second kind S(i, r), i, r ≤ deg.
+fn stirling2(deg: usize) -> Vec<Vec<f64>> {
+    let mut s = vec![vec![0.0; deg + 1]; deg + 1];
+    s[0][0] = 1.0;
+    for i in 1..=deg {
+        for r in 1..=i {
+            s[i][r] = s[i - 1][r - 1] + r as f64 * s[i - 1][r];
+        }
+    }
+    s
+}
+
+/// Σ_j β_j(x) P(j) given the factorial moments M_r = Σ_j β_j(x) j^{(r)}.
+fn combine(p: &Poly, m: impl Fn(usize) -> f64) -> f64 {
+    let deg = p.len() - 1;
+    let s = stirling2(deg);
+    let mut total = 0.0;
+    for r in 0..=deg {
+        let c: f64 = p.iter().zip(&s).skip(r).map(|(pi, si)| pi * si[r]).sum();
+        if c != 0.0 {
+            total += c * m(r);
+        }
+    }
+    total
+}
+
+/// Factorial moments of the Bernstein (a = 0) or Pólya basis of degree d at x.
+fn factorial_moment(d: usize, a: f64, x: f64, r: usize) -> f64 {
+    (0..r)
+        .map(|v| (d as f64 - v as f64) * (x + v as f64 * a) / (1.0 + v as f64 * a))
+        .product()
+}
+
+/// KS cell mean of e_k as a polynomial in the cell index j:
+/// Σ_{i=0}^{k} C(k+1,i)(j+a)^i / ((k+1)N^k).
+fn ks_poly(k: u32, a: f64, big_n: f64) -> Poly {
+    let mut p: Poly = vec![0.0];
+    for i in 0..=k {
+        let term = p_affine_pow(a, 1.0, i);
+        p = p_add(&p, &p_scale(&term, binom(k as i64 + 1, i as i64)));
+    }
+    p_scale(&p, 1.0 / ((k + 1) as f64 * big_n.powi(k as i32)))
+}
+
+/// (b) K(e_k; x) in closed form (see the module docs). `Ok(None)` where no closed form is
+/// implemented (q-BK, k ≥ 3).
+pub fn closed_form(op: &Operator, k: u32, x: f64) -> Result<Option<f64>> {
+    check_x(x)?;
+    if k == 0 {
+        return Ok(Some(1.0));
+    }
+    let bern = |d: usize| move |r: usize| factorial_moment(d, 0.0, x, r);
+    Ok(match op.spec() {
+        OperatorSpec::Bernstein { n } => Some(combine(&p_affine_pow(0.0, *n as f64, k), bern(*n))),
+        OperatorSpec::Stancu {
+            n,
+            schurer_p,
+            polya,
+            node_beta,
+            node_gamma,
+        } => {
+            let p = p_affine_pow(*node_beta, *n as f64 + node_gamma, k);
+            let d = n + schurer_p;
+            Some(combine(&p, |r| factorial_moment(d, *polya, x, r)))
+        }
+        OperatorSpec::Bk { n } => Some(combine(&ks_poly(k, 0.0, *n as f64 + 1.0), bern(*n))),
+        OperatorSpec::Ks {
+            n,
+            stancu_a,
+            stancu_b,
+        } => Some(combine(
+            &ks_poly(k, *stancu_a, *n as f64 + stancu_b + 1.0),
+            bern(*n),
+        )),
+        OperatorSpec::AlphaBk {
+            n,
+            shape_alpha: al,
+            stancu_a,
+            stancu_b,
+        } => {
+            let nf = *n as f64;
+            let f = ks_poly(k, *stancu_a, nf + stancu_b + 1.0);
+            let d = nf * (nf - 1.0);
+            // ((n−j)(n−j−1) + j(j−1))/(n(n−1)) and j(n−j)/(n(n−1)) as polynomials in j.
+            let mid = vec![nf * (nf - 1.0) / d, (-2.0 * nf) / d, 2.0 / d];
+            let side = vec![0.0, nf / d, -1.0 / d];
+            let nb = p_add(&p_shift(&f, -1.0), &p_shift(&f, 1.0));
+            let g = p_add(
+                &p_scale(&f, *al),
+                &p_scale(&p_add(&p_mul(&f, &mid), &p_mul(&nb, &side)), 1.0 - al),
+            );
+            Some(combine(&g, bern(*n)))
+        }
+        OperatorSpec::LambdaBk {
+            n,
+            shape_lambda: l,
+            stancu_a,
+            stancu_b,
+        } => {
+            let nf = *n as f64;
+            let f = ks_poly(k, *stancu_a, nf + stancu_b + 1.0);
+            let fm = p_shift(&f, -1.0);
+            let d = nf * nf - 1.0;
+            // H(j) = ((n+1−j)F(j) + j F(j−1))/(n+1) + λ(n−2j+1)/(n²−1)(F(j) − F(j−1)).
+            let elev = p_scale(
+                &p_add(
+                    &p_mul(&f, &vec![nf + 1.0, -1.0]),
+                    &p_mul(&fm, &vec![0.0, 1.0]),
+                ),
+                1.0 / (nf + 1.0),
+            );
+            let diff = p_add(&f, &p_scale(&fm, -1.0));
+            let lam = p_mul(&diff, &vec![l * (nf + 1.0) / d, -2.0 * l / d]);
+            let h = p_add(&elev, &lam);
+            let generic = combine(&h, bern(n + 1));
+            // The generic λ term does not apply at j = 0 and j = n+1.
+            let c0 = l * (nf + 1.0) / d * (p_eval(&f, 0.0) - p_eval(&f, -1.0));
+            let c1 = -l * (nf + 1.0) / d * (p_eval(&f, nf + 1.0) - p_eval(&f, nf));
+            Some(generic - (1.0 - x).powi(*n as i32 + 1) * c0 - x.powi(*n as i32 + 1) * c1)
+        }
+        OperatorSpec::Bks {
+            n,
+            lambdas,
+            stancu_a: a,
+            stancu_b: b,
+        } => {
+            let n = *n;
+            let big_n = n as f64 + b + 1.0;
+            let kk = k as i32;
+            let fj = |j: usize| {
+                let u = j as f64 + a;
+                ((u + 1.0).powi(kk + 1) - u.powi(kk + 1)) / ((k + 1) as f64 * big_n.powi(kk))
+            };
+            let m = n / 2;
+            let lam = |j: i64| {
+                if j < 0 || j as usize >= lambdas.len() {
+                    0.0
+                } else {
+                    lambdas[j as usize]
+                }
+            };
+            let (ni, mut bv) = (n as i64, vec![0.0; n + 1]);
+            bernstein::values_into(n, x, &mut bv);
+            let mut s = 0.0;
+            for (j, bj) in bv.iter().enumerate() {
+                let ji = j as i64;
+                let mut g = fj(j);
+                if j >= 1 && j <= m {
+                    let c = (binom(ni - 1, ji - 1) - lam(ji - 1)) / binom(ni, ji);
+                    g += c * (fj(j - 1) - fj(j));
+                }
+                let start = if n % 2 == 0 { m } else { m + 1 };
+                if j >= start && j < n && j >= 1 {
+                    let c = (binom(ni - 1, ji) - lam(ji - 1)) / binom(ni, ji);
+                    g += c * (fj(j + 1) - fj(j));
+                }
+                s += bj * g;
+            }
+            Some(s)
+        }
+        OperatorSpec::QBk { n, q } => {
+            let (nq, n1) = (q_int(*n, *q), q_int(n + 1, *q));
+            match k {
+                1 => Some(((1.0 + q) * nq * x + 1.0) / (2.0 * n1)),
+                2 => Some(
+                    ((1.0 + q + q * q) * (nq * nq * x * x + nq * x * (1.0 - x))
+                        + (1.0 + 2.0 * q) * nq * x
+                        + 1.0)
+                        / (3.0 * n1 * n1),
+                ),
+                _ => None,
+            }
+        }
+    })
+}

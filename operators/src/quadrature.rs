@@ -9,6 +9,18 @@ use std::sync::OnceLock;
 pub const REL_TOL: f64 = 1e-15;
 /// Maximum bisection depth; 2^-60 of a cell is below the resolution of f64 on [0, 1].
 const MAX_DEPTH: u32 = 60;
+/// Maximum number of accepted or split subintervals per cell (a hard work bound).
+const MAX_INTERVALS: usize = 4000;
+/// Rounding floor of the error estimate: each m = 20-point sum carries a rounding error of at
+/// most ≈ m·ε·Σ w|f|, so |G20 − G10| below `NOISE·ε·∫|f|` is not resolvable.
+const NOISE: f64 = 64.0;
+/// Once the work bound is reached, the remaining intervals are accepted if their summed error
+/// estimate is below `SOFT_REL_TOL · ∫|f|`, otherwise the cell is an error. Reaching the bound
+/// means f's own evaluation noise exceeds the 1e-15 target (e.g. sin(2πx) next to x = 1, whose
+/// value carries an absolute rounding error ≈ 1e-16·2π: relative 1e-9 where f ≈ 1e-7); the
+/// result then carries that noise, and no quadrature could do better. A gross failure (an
+/// unresolved wild f) is still an error.
+pub const SOFT_REL_TOL: f64 = 1e-6;
 
 struct Rule {
     nodes: Vec<f64>,
@@ -83,23 +95,35 @@ pub fn integrate<F: FnMut(f64) -> Result<f64>>(mut f: F, lo: f64, hi: f64) -> Re
     let tol = REL_TOL * scale;
     let mut total = 0.0;
     let mut stack = vec![(lo, hi, 0_u32)];
+    let mut visited = 0_usize;
+    let mut forced = 0.0_f64;
     while let Some((a, b, depth)) = stack.pop() {
+        visited += 1;
         let (coarse, _) = apply(g, &mut f, a, b)?;
-        let (fine, _) = apply(r, &mut f, a, b)?;
+        let (fine, fine_abs) = apply(r, &mut f, a, b)?;
         let est = (fine - coarse).abs();
-        if est <= tol * (b - a) / (hi - lo) || est <= 4.0 * f64::EPSILON * fine.abs() {
+        // An interval only a few ulps wide cannot be resolved further by its nodes.
+        let unresolvable = (b - a) <= NOISE * f64::EPSILON * a.abs().max(b.abs());
+        if est <= tol * (b - a) / (hi - lo)
+            || est <= NOISE * f64::EPSILON * fine_abs
+            || unresolvable
+        {
             total += fine;
-        } else if depth >= MAX_DEPTH {
-            return Err(Error::Quadrature {
-                lo: a,
-                hi: b,
-                estimate: est,
-            });
+        } else if depth >= MAX_DEPTH || visited >= MAX_INTERVALS {
+            forced += est;
+            total += fine;
         } else {
             let m = 0.5 * (a + b);
             stack.push((a, m, depth + 1));
             stack.push((m, b, depth + 1));
         }
+    }
+    if forced > SOFT_REL_TOL * scale {
+        return Err(Error::Quadrature {
+            lo,
+            hi,
+            estimate: forced,
+        });
     }
     Ok(total)
 }

@@ -300,3 +300,75 @@ fn sweep_noise_sources_s_and_bandwidth() {
         );
     }
 }
+
+/// Replays the recorded encoder samples and torques of a run through a fresh chain.
+fn replay_chain(r: &ServoRun, e: &ServoExperiment) -> Vec<f64> {
+    let mut chain = bks_controller::servo::ObserverChain::new(&e.plant, e.s, e.dt).unwrap();
+    let mut out = Vec::with_capacity(r.time.len());
+    for k in 0..r.time.len() {
+        if k == 0 {
+            chain.reset(r.measured_position[0]);
+        } else {
+            chain.step(r.measured_position[k], r.electromagnetic_torque[k - 1]);
+        }
+        out.push(chain.estimate().load_torque);
+    }
+    out
+}
+
+#[test]
+fn recorded_samples_replay_to_the_same_estimates() {
+    // The run records exactly what the observers saw: y(k) and T_e(k−1). Any other estimator
+    // can therefore be evaluated offline on a ServoRun; the chain itself must replay bit for bit.
+    let e = short(true);
+    let r = run(&e).unwrap();
+    assert_eq!(replay_chain(&r, &e), r.proposed.load_torque);
+}
+
+/// The paper's (44)–(47) read literally: the third state is the **total** acceleration â, it is
+/// not added to the prediction (ã = â(k−1)), the prediction uses only the model acceleration
+/// (T_e − T̂_s − b·ω̂)/J, and T̂_s, T̂_L come from (45), (47) with that â. Returns T̂_L(k).
+fn paper_literal_chain(r: &ServoRun, e: &ServoExperiment) -> Vec<f64> {
+    use bks_observer_tuning::{AbgObserver, Gains};
+    let p = e.plant;
+    let g = Gains::from_s(e.s, e.dt).unwrap();
+    let (mut m, mut l) = (AbgObserver::new(g), AbgObserver::new(g));
+    let y0 = r.measured_position[0];
+    m.reset(y0, 0.0, 0.0);
+    l.reset(y0, 0.0, 0.0);
+    let phi = (-e.dt * p.ks / p.cs).exp();
+    let (mut ts, mut tl, mut dth) = (0.0, 0.0, 0.0);
+    let mut out = vec![0.0];
+    for k in 1..r.time.len() {
+        let (y, te) = (r.measured_position[k], r.electromagnetic_torque[k - 1]);
+        // Prediction with the model acceleration only: known + residual = u_model.
+        let u_m = (te - ts - p.b1 * m.velocity()) / p.j1;
+        m.step(y, u_m - m.residual_acceleration());
+        ts = te - p.b1 * m.velocity() - p.j1 * m.residual_acceleration(); // (45)
+        dth = phi * dth + (1.0 - phi) * ts / p.ks; // (48)
+        let u_l = (ts - tl - p.b2 * l.velocity()) / p.j2;
+        l.step(y - dth, u_l - l.residual_acceleration());
+        tl = ts - p.b2 * l.velocity() - p.j2 * l.residual_acceleration(); // (47)
+        out.push(tl);
+    }
+    out
+}
+
+/// The literal reading against the implemented one on the C4/C5 runs:
+/// `cargo test -p bks-controller --test servo_experiment literal -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn paper_literal_reading_on_c4_c5() {
+    for (label, e) in [("C4", ServoExperiment::c4()), ("C5", ServoExperiment::c5())] {
+        let r = run(&e).unwrap();
+        let lit = paper_literal_chain(&r, &e);
+        let (whole, _) = rms(&r, &lit, &r.truth.load_torque, 0.0, e.duration);
+        let (start, _) = rms(&r, &lit, &r.truth.load_torque, 0.0, e.startup_interval);
+        let (win, _) = rms(&r, &lit, &r.truth.load_torque, 6.0, 8.0);
+        let p = &r.summary.proposed;
+        println!(
+            "{label}: T_L RMS whole/startup/window: literal (44)-(47) {whole:.4e} {start:.4e} {win:.4e} | implemented {:.4e} {:.4e} {:.4e}",
+            p.whole.load_torque, p.startup.load_torque, p.disturbance_window.load_torque
+        );
+    }
+}

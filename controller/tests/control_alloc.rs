@@ -1,0 +1,54 @@
+//! Zero heap allocations per control step (DESIGN §4): a counting global allocator around
+//! `Simulator::step` (plant integration + every controller's observer, estimator and law).
+
+#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`; test-only
+
+use bks_controller::disturbance::DisturbanceSpec;
+use bks_controller::{build_controller, Scenario, CONTROLLER_NAMES};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn control_steps_do_not_allocate() {
+    for noise in [false, true] {
+        let mut sc = Scenario { duration: 0.6, ..Scenario::default() };
+        sc.disturbance = DisturbanceSpec { window: Some([0.1, 0.5]), ..DisturbanceSpec::case(4) };
+        sc.noise.vibration = noise;
+        sc.noise.measurement = noise;
+        for name in CONTROLLER_NAMES {
+            let mut sim = sc.build().unwrap();
+            let mut c = build_controller(name, sim.plant().nominal(), sc.control_dt).unwrap();
+            // first step outside the count (lazy one-time setup is allowed at construction only,
+            // but the count starts after step 0 to be explicit about what is measured)
+            sim.step(&mut c).unwrap();
+            let before = ALLOCS.load(Ordering::SeqCst);
+            let mut steps = 0;
+            while sim.step(&mut c).unwrap() {
+                steps += 1;
+            }
+            let after = ALLOCS.load(Ordering::SeqCst);
+            println!("{name} noise {noise}: {} allocations in {steps} steps", after - before);
+            assert_eq!(after - before, 0, "{name} noise {noise}");
+        }
+    }
+}

@@ -11,7 +11,13 @@
 //! * [`experiment`] — the C4/C5 experiment: start-up from rest, a load-torque pulse, optional
 //!   vibration noise; [`run`] returns time series and RMS summaries of both observers.
 //!
-//! All torques are **motor-referred** (N·m at the motor shaft), all angles are motor-side radians
+//! Entry points for claims C4/C5: `run(&ServoExperiment::c4())` and
+//! `run(&ServoExperiment::c5())` → [`ServoRun`] (time series of truth and of both observers, and
+//! an [`ErrorSummary`] of RMS errors over the whole run, the start-up interval and the
+//! disturbance window). A [`ServoRun`] also records the encoder samples and torques the
+//! observers saw, so further estimators can be evaluated offline on the same data.
+//!
+//! //! All torques are **motor-referred** (N·m at the motor shaft), all angles are motor-side radians
 //! (load angle × gear ratio), see [`TwoMassParams`]. Errors are [`ServoError`].
 
 pub mod eso;

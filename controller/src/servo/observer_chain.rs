@@ -32,6 +32,19 @@
 //! For a constant T_L on a plant at rest every error decays like k^m·ρ^k with
 //! ρ = max(√s, φ) (√s = 0.742 per step at s = 0.55), m ≤ 2 from the cascade of equal poles.
 //!
+//! # Three readings of (44)–(47), measured
+//!
+//! * **Implemented** (residual third state, re-based; SPEC §3): stable for every s ∈ (0, 1).
+//! * **Double counting** (residual kept *and* T̂_s(k−1) in the known input): an extra
+//!   integrator, unstable for s ≳ 0.3235 — the design point s = 0.55 diverges (tested).
+//! * **Paper literal** (third state = *total* acceleration â, not added in the prediction,
+//!   ã = â(k−1), T̂_s from (45) with that â): then u_m(k) = â(k−1) + (T_e(k−1) − T_e(k−2))/J₁,
+//!   i.e. the plain α-β-γ filter plus a one-step kick of the torque increment. It is stable
+//!   (SPEC's "pole at z = 1" needs a model acceleration independent of â; (45) ties them), but
+//!   the known input hardly helps: on the C4 run its start-up T̂_L error is 15× that of the
+//!   implemented reading, its disturbance-window error 0.44× (`tests/servo_experiment.rs`,
+//!   `paper_literal_reading_on_c4_c5`).
+//!
 //! Units: rad, rad/s, rad/s², N·m (motor-referred, see [`super::plant`]). Allocation-free;
 //! non-finite inputs propagate into the state (no panic), [`ObserverChain::reset`] recovers.
 

@@ -3,7 +3,8 @@
 #![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; it only forwards to System.
 
 use bks_controller::servo::{
-    BandLimitedNoise, EncoderNoise, Eso, ObserverChain, TwoMassParams, TwoMassPlant, TwoMassState,
+    BandLimitedNoise, EncoderNoise, Eso, ObserverChain, TvgDob, TvgDobConfig, TwoMassParams,
+    TwoMassPlant, TwoMassState,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -31,6 +32,7 @@ fn servo_steps_do_not_allocate() {
     let plant = TwoMassPlant::new(p, dt / 10.0).unwrap();
     let mut chain = ObserverChain::new(&p, 0.55, dt).unwrap();
     let mut eso = Eso::for_plant(&p, 299.0, dt).unwrap();
+    let mut dob = TvgDob::new(&p, TvgDobConfig::default(), dt).unwrap();
     let vib = BandLimitedNoise::new(0.02, [80.0, 200.0], 1).unwrap();
     let mut enc = EncoderNoise::new(1e-4, 2).unwrap();
     let mut x = TwoMassState::default();
@@ -46,8 +48,13 @@ fn servo_steps_do_not_allocate() {
         let y = x.theta_m + enc.sample();
         chain.step(y, t_e);
         eso.step(y, t_e);
+        dob.step(y, t_e);
         let c = chain.estimate();
-        acc += c.load_torque + c.load_position + eso.load_torque() + eso.velocity();
+        acc += c.load_torque
+            + c.load_position
+            + eso.load_torque()
+            + eso.velocity()
+            + dob.load_torque();
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     std::hint::black_box(acc);

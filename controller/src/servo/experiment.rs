@@ -39,12 +39,14 @@
 //! (θ̂_l = z₁, ω̂_l = z₂); its motor-side errors are reported too, to separate estimator quality
 //! from the missing shaft model. A third column, `eso_static_compliance`, gives the ESO the shaft
 //! stiffness the chain uses: θ̂_l = z₁ − (T̂_L + b₂z₂)/K_s (static deflection), ω̂_l = z₂, same
-//! T̂_L — so that a position advantage of the chain can be attributed to its shaft model.
+//! T̂_L — so that a position advantage of the chain can be attributed to its shaft model. A
+//! fourth column, `tvg_dob`, is the labelled stand-in for \[14\] ([`super::TvgDob`]).
 
 use super::eso::Eso;
 use super::noise::{BandLimitedNoise, EncoderNoise};
 use super::observer_chain::ObserverChain;
 use super::plant::{TwoMassParams, TwoMassPlant, TwoMassState};
+use super::tvg_dob::{TvgDob, TvgDobConfig};
 use super::{non_negative, positive, ServoError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -110,6 +112,8 @@ pub struct ServoExperiment {
     pub torque_noise_seed: u64,
     /// Seed of the encoder noise (default 2).
     pub encoder_noise_seed: u64,
+    /// The \[14\] stand-in's settings ([`super::TvgDob`]).
+    pub tvg_dob: TvgDobConfig,
 }
 
 impl Default for ServoExperiment {
@@ -135,6 +139,7 @@ impl Default for ServoExperiment {
             encoder_noise_sigma: 1e-4,
             torque_noise_seed: 1,
             encoder_noise_seed: 2,
+            tvg_dob: TvgDobConfig::default(),
         }
     }
 }
@@ -303,6 +308,8 @@ pub struct ErrorSummary {
     pub eso: ObserverErrors,
     /// The ESO with the static shaft deflection removed from its load angle (module docs).
     pub eso_static_compliance: ObserverErrors,
+    /// The \[14\] stand-in (time-varying-gain DOB).
+    pub tvg_dob: ObserverErrors,
     /// The chain's s.
     pub s: f64,
     /// The ESO bandwidth used, rad/s.
@@ -330,6 +337,8 @@ pub struct ServoRun {
     pub eso: EstimateTrace,
     /// The ESO's estimates with the static shaft deflection (module docs).
     pub eso_static_compliance: EstimateTrace,
+    /// The \[14\] stand-in's estimates.
+    pub tvg_dob: EstimateTrace,
     /// RMS errors.
     pub summary: ErrorSummary,
 }
@@ -408,6 +417,7 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
     let mut chain = ObserverChain::new(&p, exp.s, dt)?;
     let omega_o = exp.eso_bandwidth_used()?;
     let mut eso = Eso::for_plant(&p, omega_o, dt)?;
+    let mut dob = TvgDob::new(&p, exp.tvg_dob, dt)?;
     let vibration = BandLimitedNoise::new(
         exp.torque_noise_sigma,
         exp.torque_noise_band,
@@ -453,6 +463,7 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         proposed: EstimateTrace::with_capacity(cap),
         eso: EstimateTrace::with_capacity(cap),
         eso_static_compliance: EstimateTrace::with_capacity(cap),
+        tvg_dob: EstimateTrace::with_capacity(cap),
         summary: ErrorSummary::default(),
     };
 
@@ -475,10 +486,12 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         if k == 0 {
             chain.reset(y);
             eso.reset(y, 0.0, 0.0);
+            dob.reset(y);
             y_prev = y;
         } else {
             chain.step(y, t_e);
             eso.step(y, t_e);
+            dob.step(y, t_e);
         }
         // Controller: T_e(k), held over [kT, (k+1)T).
         w_f = a_v * w_f + (1.0 - a_v) * (y - y_prev) / dt;
@@ -515,6 +528,8 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         let static_load = z1 - (tl_hat + p.b2 * z2) / p.ks;
         out.eso_static_compliance
             .push(z1, z2, static_load, z2, tl_hat);
+        let (q, w) = (dob.position(), dob.velocity());
+        out.tvg_dob.push(q, w, q, w, dob.load_torque());
     }
     out.summary = ErrorSummary {
         proposed: out.proposed.summary(&out.truth, &out.time, exp),
@@ -522,6 +537,7 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         eso_static_compliance: out
             .eso_static_compliance
             .summary(&out.truth, &out.time, exp),
+        tvg_dob: out.tvg_dob.summary(&out.truth, &out.time, exp),
         s: exp.s,
         eso_bandwidth: omega_o,
         startup_interval: [0.0, exp.startup_interval],

@@ -7,6 +7,8 @@
 //!   known input, T̂_L from (47): [`ObserverChain`].
 //! * [`eso`] — the baseline: Gao's bandwidth-tuned linear extended-state observer, discretised as a
 //!   current estimator with the continuous poles −ω_o mapped to z = e^{−ω_o T}: [`Eso`].
+//! * [`tvg_dob`] — a second baseline, a labelled **stand-in** for \[14\]: a time-varying-gain
+//!   disturbance observer on the rigid model: [`TvgDob`].
 //! * [`noise`] — seeded band-limited torque noise (multisine) and encoder noise.
 //! * [`experiment`] — the C4/C5 experiment: start-up from rest, a load-torque pulse, optional
 //!   vibration noise; [`run`] returns time series and RMS summaries of both observers.
@@ -25,6 +27,7 @@ pub mod experiment;
 pub mod noise;
 pub mod observer_chain;
 pub mod plant;
+pub mod tvg_dob;
 
 pub use eso::Eso;
 pub use experiment::{
@@ -34,6 +37,7 @@ pub use experiment::{
 pub use noise::{BandLimitedNoise, EncoderNoise, NOISE_COMPONENTS};
 pub use observer_chain::{ChainEstimate, ObserverChain};
 pub use plant::{TwoMassParams, TwoMassPlant, TwoMassState};
+pub use tvg_dob::{TvgDob, TvgDobConfig};
 
 /// Every failure of the servo-joint module (DESIGN §4: typed, numeric payloads).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

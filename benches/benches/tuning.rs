@@ -3,9 +3,9 @@
 //! python-control needs ~240 µs to build the transfer function and compute its poles and DC gain.
 #![allow(missing_docs)] // criterion_group! generates undocumented items; bench targets are not library API
 use bks_observer_tuning::{
-    closed_form_poles, eigenvalue_poles, polynomial_poles, s_from_tracking_index,
-    s_from_tracking_index_paper, verify_poles, AbgObserver, Gains, TransferFunction,
-    PAPER_FORMULA_MAX_LAMBDA,
+    characteristic_polynomial, closed_form_poles, eigenvalue_poles, jury_stable, polynomial_poles,
+    s_from_tracking_index, s_from_tracking_index_paper, verify_poles, AbgObserver, Gains,
+    TransferFunction, PAPER_FORMULA_MAX_LAMBDA,
 };
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -45,6 +45,19 @@ fn verification(c: &mut Criterion) {
         );
     }
     let gains = Gains::from_s(0.55, 1e-3).unwrap();
+    // Everything but the nalgebra Schur step, to show where the time goes.
+    g.bench_function("verify_without_eigenvalues", |b| {
+        b.iter(|| {
+            let gains = Gains::from_tracking_index(black_box(729.0 / 3410.0), 1e-3).unwrap();
+            let closed = closed_form_poles(gains.s());
+            let roots = polynomial_poles(&gains);
+            let poly =
+                characteristic_polynomial(gains.alpha(), gains.beta(), gains.gamma()).unwrap();
+            let stable = jury_stable(&poly);
+            let dc = TransferFunction::position(&gains).dc_gain();
+            (closed, roots, stable, dc)
+        })
+    });
     g.bench_function("closed_form_poles", |b| {
         b.iter(|| closed_form_poles(black_box(0.55)))
     });

@@ -203,6 +203,13 @@ fn settings_are_validated() {
         },
         "ks",
     );
+    bad(
+        ServoExperiment {
+            static_load_torque: f64::NAN,
+            ..d.clone()
+        },
+        "static_load_torque",
+    );
     let e: ServoExperiment =
         toml::from_str("noise = true\nduration = 2.0\n[plant]\nks = 4.0").unwrap();
     assert!(e.noise && e.duration == 2.0 && e.plant.ks == 4.0 && e.s == 0.55);
@@ -227,7 +234,24 @@ fn print_errors(label: &str, o: &ObserverErrors) {
 #[test]
 #[ignore]
 fn c4_c5_numbers() {
-    for (label, e) in [("C4", ServoExperiment::c4()), ("C5", ServoExperiment::c5())] {
+    for (label, e) in [
+        ("C4", ServoExperiment::c4()),
+        ("C5", ServoExperiment::c5()),
+        (
+            "C4 + T_L0 = 0.15 from t = 0",
+            ServoExperiment {
+                static_load_torque: 0.15,
+                ..ServoExperiment::c4()
+            },
+        ),
+        (
+            "C5 + T_L0 = 0.15 from t = 0",
+            ServoExperiment {
+                static_load_torque: 0.15,
+                ..ServoExperiment::c5()
+            },
+        ),
+    ] {
         let r = run(&e).unwrap();
         let s = &r.summary;
         println!(

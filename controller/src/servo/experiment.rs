@@ -24,6 +24,10 @@
 //! K_d = 2 J ω_c (ω_c = 2π·5 rad/s, below the 30 Hz resonance), with ω_f the dirty derivative
 //! ω_f(k) = a ω_f(k−1) + (1 − a)(y(k) − y(k−1))/T, a = e^{−ω_v T}, ω_v = 2π·100 rad/s.
 //!
+//! Optionally (`static_load_torque` T_L0 ≠ 0) a constant load such as gravity is present from
+//! t = 0: the plant starts at its deflected equilibrium, the controller feeds T_L0 forward and
+//! the observers start with zero torque estimates.
+//!
 //! **Disturbance** (SPEC §4 Case 2 shape): T_L(t) = A_L·h(t; 6, 8) with 0.1 s raised-cosine
 //! edges ([`pulse`]), A_L = 0.3 N·m motor-referred (30 N·m at the output, Case 2 joint 1).
 //! **Vibration noise** (C5, `noise = true`): band-limited torque noise 80–200 Hz with
@@ -94,6 +98,11 @@ pub struct ServoExperiment {
     pub velocity_filter_bandwidth: f64,
     /// Load-torque pulse amplitude A_L (motor-referred), N·m (default 0.3).
     pub load_torque_amplitude: f64,
+    /// A constant load torque T_L0 present from t = 0 (e.g. gravity), N·m (default 0). The plant
+    /// then starts at rest at its equilibrium (shaft deflected by T_L0/K_s), the controller adds
+    /// T_L0 as a known feed-forward (gravity compensation), and the observers start with zero
+    /// torque estimates: the start-up interval then measures their convergence.
+    pub static_load_torque: f64,
     /// Pulse window [t0, t1], s (default [6, 8]).
     pub disturbance_window: [f64; 2],
     /// Pulse edge width w, s (default 0.1).
@@ -130,6 +139,7 @@ impl Default for ServoExperiment {
             controller_bandwidth: 2.0 * PI * 5.0,
             velocity_filter_bandwidth: 2.0 * PI * 100.0,
             load_torque_amplitude: 0.3,
+            static_load_torque: 0.0,
             disturbance_window: [6.0, 8.0],
             disturbance_edge: 0.1,
             startup_interval: 0.5,
@@ -196,6 +206,13 @@ impl ServoExperiment {
         non_negative("reference_frequency", self.reference_frequency)?;
         positive("controller_bandwidth", self.controller_bandwidth)?;
         positive("velocity_filter_bandwidth", self.velocity_filter_bandwidth)?;
+        if !self.static_load_torque.is_finite() {
+            return Err(ServoError::InvalidParameter {
+                what: "static_load_torque",
+                value: self.static_load_torque,
+                allowed: "finite",
+            });
+        }
         if !self.load_torque_amplitude.is_finite() {
             return Err(ServoError::InvalidParameter {
                 what: "load_torque_amplitude",
@@ -427,9 +444,10 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
     let noise = exp.noise;
     let [t0, t1] = exp.disturbance_window;
     let (amp_l, edge) = (exp.load_torque_amplitude, exp.disturbance_edge);
+    let static_l = exp.static_load_torque;
     let load_torque = |t: f64| {
         let v = if noise { vibration.value(t) } else { 0.0 };
-        amp_l * pulse(t, t0, t1, edge) + v
+        static_l + amp_l * pulse(t, t0, t1, edge) + v
     };
     // Controller (module docs).
     let (j, b) = (p.total_inertia(), p.total_damping());
@@ -467,7 +485,7 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         summary: ErrorSummary::default(),
     };
 
-    let mut x = TwoMassState::default();
+    let mut x = TwoMassState::equilibrium(&p, 0.0, static_l);
     let mut y_prev = 0.0;
     let mut w_f = 0.0;
     let mut t_e = 0.0;
@@ -497,7 +515,7 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         w_f = a_v * w_f + (1.0 - a_v) * (y - y_prev) / dt;
         y_prev = y;
         let (r, rd, rdd) = reference(t);
-        t_e = j * rdd + b * rd + kp * (r - y) + kd * (rd - w_f);
+        t_e = j * rdd + b * rd + kp * (r - y) + kd * (rd - w_f) + static_l;
 
         out.time.push(t);
         out.measured_position.push(y);

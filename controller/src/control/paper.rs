@@ -309,23 +309,26 @@ pub(crate) fn check_input(n: usize, x: &ControlInput<'_>, tau: &[f64]) -> Result
     crate::error::check_len("tau", tau, n)
 }
 
-impl Controller for PaperController {
-    fn name(&self) -> &'static str {
-        self.name
-    }
-
-    fn control(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), Error> {
+impl PaperController {
+    /// Steps 1–3 and v = q̈_d − K_d ρ − K_p ê of the module docs; returns (θ̂, ω̂, v).
+    #[inline]
+    fn front(
+        &mut self,
+        qm: &[f64],
+        q_d: &[f64],
+        qd_d: &[f64],
+        qdd_d: &[f64],
+    ) -> ([f64; MAX_DOF], [f64; MAX_DOF], [f64; MAX_DOF]) {
         let n = self.n;
-        check_input(n, x, tau)?;
         let mut e = [0.0; MAX_DOF];
         for j in 0..n {
-            e[j] = x.q_measured[j] - x.q_d[j];
+            e[j] = qm[j] - q_d[j];
         }
         if self.started {
-            self.abg.step(x.q_measured, &self.u_prev);
+            self.abg.step(qm, &self.u_prev);
             self.obs.step(&e, &self.a_prev);
         } else {
-            self.abg.start(x.q_measured, x.qd_d);
+            self.abg.start(qm, qd_d);
             self.obs.reset(&e, &[0.0; MAX_DOF]);
             self.started = true;
         }
@@ -334,54 +337,111 @@ impl Controller for PaperController {
         let g = &self.gains;
         for j in 0..n {
             let (eh, rho) = (self.obs.e_hat(j), self.obs.rho(j));
-            self.s1[j] = (vh[j] - x.qd_d[j]) + g.mu_d * (qh[j] - x.q_d[j]);
-            v[j] = x.qdd_d[j] - g.kd[j] * rho - g.kp[j] * eh;
+            self.s1[j] = (vh[j] - qd_d[j]) + g.mu_d * (qh[j] - q_d[j]);
+            v[j] = qdd_d[j] - g.kd[j] * rho - g.kp[j] * eh;
         }
+        (qh, vh, v)
+    }
+
+    #[inline]
+    fn back(&mut self, u: &[f64; MAX_DOF], v: &[f64; MAX_DOF], qdd_d: &[f64]) {
+        for j in 0..self.n {
+            self.u_prev[j] = u[j];
+            self.a_prev[j] = v[j] - qdd_d[j];
+        }
+    }
+
+    /// One control step from the measurement alone (no simulator, no ground truth): the same
+    /// law as [`Controller::control`] for every estimator source; q_m, q_d in rad, q̇_d in rad/s,
+    /// q̈_d in rad/s², τ in N·m, `nominal` the model given at construction. Allocation-free.
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`] / [`Error::NonFinite`] for bad slices; [`Error::Controller`] for the
+    /// `oracle` source (it needs the simulator's ground truth).
+    pub fn control_measured(
+        &mut self,
+        nominal: &Model,
+        q_measured: &[f64],
+        q_d: &[f64],
+        qd_d: &[f64],
+        qdd_d: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), Error> {
+        let n = self.n;
+        for (what, x) in [
+            ("q_measured", q_measured),
+            ("q_d", q_d),
+            ("qd_d", qd_d),
+            ("qdd_d", qdd_d),
+        ] {
+            crate::error::check_vec(what, x, n)?;
+        }
+        crate::error::check_len("tau", tau, n)?;
+        if matches!(self.source, Source::Oracle(_)) {
+            return Err(Error::Controller {
+                name: "oracle",
+                message: "needs the simulator's ground truth",
+            });
+        }
+        let (qh, vh, v) = self.front(q_measured, q_d, qd_d, qdd_d);
         let mut u = [0.0; MAX_DOF];
-        match &mut self.source {
-            Source::Est(est) => {
-                est.update(
-                    &EstimatorInput {
-                        raw: &self.raw[..n],
-                        s1: &self.s1[..n],
-                    },
-                    &mut self.d_hat,
-                );
-                for j in 0..n {
-                    u[j] = v[j] - self.d_hat[j];
-                }
-                rnea(x.nominal, &mut self.data, &qh[..n], &vh[..n], &u[..n], tau)?;
-            }
-            Source::Oracle(o) => {
-                let ws =
-                    o.ws.get_or_insert_with(|| PlantWorkspace::new(x.truth.plant()));
-                if self.started_oracle {
-                    for j in 0..n {
-                        self.d_hat[j] = (x.truth.qd[j] - o.qd_prev[j]) / x.dt - self.u_prev[j];
-                    }
-                } else {
-                    x.truth
-                        .disturbance_for_u(ws, &v[..n], &mut self.d_hat[..n])?;
-                    self.started_oracle = true;
-                }
-                o.qd_prev[..n].copy_from_slice(x.truth.qd);
-                for j in 0..n {
-                    u[j] = v[j] - self.d_hat[j];
-                }
-                rnea(
-                    x.nominal,
-                    &mut self.data,
-                    x.truth.q,
-                    x.truth.qd,
-                    &u[..n],
-                    tau,
-                )?;
-            }
+        if let Source::Est(est) = &mut self.source {
+            est.update(
+                &EstimatorInput {
+                    raw: &self.raw[..n],
+                    s1: &self.s1[..n],
+                },
+                &mut self.d_hat,
+            );
         }
         for j in 0..n {
-            self.u_prev[j] = u[j];
-            self.a_prev[j] = v[j] - x.qdd_d[j];
+            u[j] = v[j] - self.d_hat[j];
         }
+        rnea(nominal, &mut self.data, &qh[..n], &vh[..n], &u[..n], tau)?;
+        self.back(&u, &v, qdd_d);
+        Ok(())
+    }
+}
+
+impl Controller for PaperController {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn control(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), Error> {
+        if !matches!(self.source, Source::Oracle(_)) {
+            return self.control_measured(x.nominal, x.q_measured, x.q_d, x.qd_d, x.qdd_d, tau);
+        }
+        let n = self.n;
+        check_input(n, x, tau)?;
+        let (_, _, v) = self.front(x.q_measured, x.q_d, x.qd_d, x.qdd_d);
+        let mut u = [0.0; MAX_DOF];
+        if let Source::Oracle(o) = &mut self.source {
+            let ws =
+                o.ws.get_or_insert_with(|| PlantWorkspace::new(x.truth.plant()));
+            if self.started_oracle {
+                for j in 0..n {
+                    self.d_hat[j] = (x.truth.qd[j] - o.qd_prev[j]) / x.dt - self.u_prev[j];
+                }
+            } else {
+                x.truth
+                    .disturbance_for_u(ws, &v[..n], &mut self.d_hat[..n])?;
+                self.started_oracle = true;
+            }
+            o.qd_prev[..n].copy_from_slice(x.truth.qd);
+        }
+        for j in 0..n {
+            u[j] = v[j] - self.d_hat[j];
+        }
+        rnea(
+            x.nominal,
+            &mut self.data,
+            x.truth.q,
+            x.truth.qd,
+            &u[..n],
+            tau,
+        )?;
+        self.back(&u, &v, x.qdd_d);
         Ok(())
     }
 

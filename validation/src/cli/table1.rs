@@ -83,7 +83,7 @@ fn parse_ns(text: &str) -> Result<Vec<usize>> {
         .into_iter()
         .enumerate()
         .map(|(i, v)| {
-            if v.fract() != 0.0 || v < 2.0 || v > 1e6 {
+            if v.fract() != 0.0 || !(2.0..=1e6).contains(&v) {
                 bail!(
                     "--n: item {} is {v}; allowed: an integer in [2, 1000000]",
                     i + 1

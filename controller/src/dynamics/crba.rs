@@ -10,19 +10,26 @@ use nalgebra::{Matrix3, Vector3};
 
 /// Forward kinematics into `data`: joint axes z_{i−1} and their origins, and for each link the
 /// first moment h_i = m_i c_i and inertia J_i about the base origin, in base coordinates.
+/// Uses the per-link rotations `data.rot` (A_i's rotation, as left by RNEA or
+/// [`link_rotations`]); cos θ and sin θ are its (0,0) and (1,0) entries.
 #[inline]
-fn kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+fn kinematics(model: &Model, data: &mut Data) {
     let mut rc = Matrix3::<f64>::identity();
     let mut p = Vector3::<f64>::zeros();
     for (i, l) in model.k().iter().enumerate() {
         data.axis[i] = rc.column(2).into_owned();
         data.origin[i] = p;
-        let (st, ct) = (q[i] + l.offset).sin_cos();
+        let r = data.rot[i];
+        let (ct, st) = (r[(0, 0)], r[(1, 0)]);
         p += rc * dh_origin(st, ct, l.a, l.d);
-        rc *= dh_rotation(st, ct, l.sa, l.ca);
+        rc *= r;
         let c = p + rc * l.com;
         let m = l.mass;
-        let iw = rc * l.inertia * rc.transpose();
+        let iw = if l.inertia_zero {
+            Matrix3::zeros()
+        } else {
+            rc * l.inertia * rc.transpose()
+        };
         // parallel axis: J_o = I_c + m(|c|² E − c cᵀ)
         let cc = c.dot(&c);
         let jo = iw + (Matrix3::from_diagonal_element(cc) - c * c.transpose()) * m;
@@ -32,11 +39,27 @@ fn kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
+/// Fills `data.rot` with the DH rotations at q.
+#[inline]
+pub(crate) fn link_rotations(model: &Model, data: &mut Data, q: &[f64]) {
+    for (i, l) in model.k().iter().enumerate() {
+        let (st, ct) = (q[i] + l.offset).sin_cos();
+        data.rot[i] = dh_rotation(st, ct, l.sa, l.ca);
+    }
+}
+
 /// Fills `data.mm` with M(q) (armature included). Inputs assumed validated.
 #[inline]
 pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
+    link_rotations(model, data, q);
+    crba_from_rotations(model, data);
+}
+
+/// As [`crba_unchecked`] with `data.rot` already set for the same q (e.g. by RNEA).
+#[inline]
+pub(crate) fn crba_from_rotations(model: &Model, data: &mut Data) {
     let n = model.dof();
-    kinematics(model, data, q);
+    kinematics(model, data);
     let mut mc = 0.0;
     let mut hc = Vector3::<f64>::zeros();
     let mut jc = Matrix3::<f64>::zeros();

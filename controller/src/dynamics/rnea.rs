@@ -54,9 +54,16 @@ pub(crate) fn rnea_rigid(
         wd = rt * (wd + Vector3::new(w.y * qdi, -w.x * qdi, qdd[i]));
         w = rt * Vector3::new(w.x, w.y, w.z + qdi);
         vd = wd.cross(&l.pstar) + w.cross(&w.cross(&l.pstar)) + rt * vd;
-        let vhat = wd.cross(&l.com) + w.cross(&w.cross(&l.com)) + vd;
-        data.fm[i] = vhat * l.mass;
-        data.nm[i] = l.inertia * wd + w.cross(&(l.inertia * w));
+        data.fm[i] = if l.mass == 0.0 {
+            Vector3::zeros()
+        } else {
+            (wd.cross(&l.com) + w.cross(&w.cross(&l.com)) + vd) * l.mass
+        };
+        data.nm[i] = if l.inertia_zero {
+            Vector3::zeros()
+        } else {
+            l.inertia * wd + w.cross(&(l.inertia * w))
+        };
     }
     let mut f = Vector3::<f64>::zeros();
     let mut nn = Vector3::<f64>::zeros();

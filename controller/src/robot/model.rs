@@ -45,6 +45,8 @@ pub(crate) struct LinkK {
     pub com: Vector3<f64>,
     /// Inertia about the COM in frame i.
     pub inertia: Matrix3<f64>,
+    /// Inertia tensor is exactly zero (skips work in the kernels).
+    pub inertia_zero: bool,
     /// G²·J_m.
     pub armature: f64,
     /// B·G² (link-side viscous coefficient).
@@ -172,6 +174,7 @@ impl Model {
                 mass: p.mass,
                 com: Vector3::from(p.com),
                 inertia,
+                inertia_zero: p.inertia.iter().chain(p.products.iter()).all(|v| *v == 0.0),
                 armature: p.gear * p.gear * p.jm,
                 visc: p.viscous * g * g,
                 coul_pos: g * p.coulomb[0],

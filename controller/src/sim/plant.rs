@@ -182,7 +182,7 @@ impl Plant {
         for i in 0..n {
             u_out[i] = tau[i] - ws.buf[i];
         }
-        crate::dynamics::crba::crba_unchecked(&self.nominal, nd, q);
+        crate::dynamics::crba::crba_from_rotations(&self.nominal, nd); // rotations from RNEA above
         cholesky(&mut nd.mm, n, "nominal mass matrix")?;
         cholesky_solve(&nd.mm, n, u_out);
         for i in 0..n {

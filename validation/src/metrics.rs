@@ -17,6 +17,8 @@
 //!   ("did not settle") if the last sample of the search window is still outside the band. The
 //!   search window should end before any disturbance starts, so only the start-up transient
 //!   counts. Default band: 2 % of the initial error, floor 1e-4 rad ([`SettlingBand::DEFAULT`]).
+//! * **Convergence time** ([`convergence_time`]): time until |e| first falls to 10 % of |e₀|
+//!   (first entry; the offset is removed even if a residual larger than the band remains).
 //! * **Effort**: RMS torque over the window, and the energy-like integral ∫τ² dt (trapezoid rule).
 //! * **Chattering**: total variation Σ|τ_{k+1} − τ_k| over the window, also reported per second.
 
@@ -217,6 +219,28 @@ pub fn settling_time(t: &[f64], e: &[f64], w: Window, band: SettlingBand) -> Res
     })
 }
 
+/// Convergence time of `e` within the search window `w`: the time from the first sample until
+/// |e| first enters the band `rel · |e₀|` (e₀ the error at the first sample), `Some(0)` if it
+/// starts inside, `None` if it never enters within the window. Unlike [`settling_time`] it does
+/// not require the error to stay inside: it measures how fast the start-up offset is removed
+/// even when a tracking residual larger than the band remains.
+pub fn convergence_time(t: &[f64], e: &[f64], w: Window, rel: f64) -> Result<Option<f64>> {
+    check_time(t)?;
+    check_signal("tracking error", t, e)?;
+    if !(rel.is_finite() && rel > 0.0) {
+        return Err(ValidationError::BadParameter {
+            name: "convergence rel".into(),
+            value: rel,
+            allowed: "finite and > 0".into(),
+        });
+    }
+    let r = w.range(t)?;
+    let b = rel * e[r.start].abs();
+    Ok(r.clone()
+        .find(|&k| e[k].abs() <= b)
+        .map(|k| t[k] - t[r.start]))
+}
+
 /// The windows the per-joint metrics use.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MetricWindows {
@@ -264,6 +288,9 @@ pub struct JointMetrics {
     pub window_estimation_rms_error: Option<f64>,
     /// Settling time after start-up, s (None: did not settle within the start-up interval).
     pub settling_time_s: Option<f64>,
+    /// Time until |e| first falls to 10 % of |e(0)|, s ([`convergence_time`]; None: never in
+    /// the start-up interval).
+    pub convergence_time_s: Option<f64>,
     /// RMS torque over the whole run.
     pub effort_rms: f64,
     /// ∫τ² dt over the whole run.
@@ -299,6 +326,7 @@ pub fn joint_metrics(s: &JointSignals<'_>, w: &MetricWindows) -> Result<JointMet
         estimation_rms_error: est,
         window_estimation_rms_error: west,
         settling_time_s: settling_time(t, s.error, w.startup, w.band)?,
+        convergence_time_s: convergence_time(t, s.error, w.startup, 0.1)?,
         effort_rms: rms_in(t, s.torque, Window::ALL)?,
         effort_integral: integral_sq_in(t, s.torque, Window::ALL)?,
         chattering: tv,
@@ -407,6 +435,18 @@ mod tests {
             .unwrap();
         let exact = tau * 50f64.ln();
         assert!((ts - exact).abs() <= 2.0 * dt, "{ts} vs {exact}");
+    }
+
+    #[test]
+    fn convergence_time_is_the_first_entry() {
+        let t = grid(100, 0.01);
+        let w = Window::new(0.0, 1.0).unwrap();
+        // Linear from -0.05 through 0 to +0.05: enters |e| <= 0.005 at e = -0.005.
+        let e: Vec<f64> = t.iter().map(|s| -0.05 + 0.1 * s).collect();
+        let c = convergence_time(&t, &e, w, 0.1).unwrap().unwrap();
+        assert!((c - 0.45).abs() < 0.011, "{c}");
+        assert_eq!(convergence_time(&t, &vec![1.0; 100], w, 0.1).unwrap(), None);
+        assert!(convergence_time(&t, &e, w, 0.0).is_err());
     }
 
     #[test]

@@ -164,8 +164,14 @@ fn med_cell(v: Option<Vec<f64>>, scale: f64, digits: usize) -> String {
 }
 
 /// Runs the manipulator experiments and assembles claims C2, C3 and C8 with their report
-/// material.
-pub fn run(sim: &dyn ClosedLoop, plan: &Plan, progress: Progress) -> Result<Part> {
+/// material. `short` runs the robustness Monte Carlo and the timing of C8 (it may be `sim`
+/// itself, or a shorter-horizon version of it to keep the run time down).
+pub fn run(
+    sim: &dyn ClosedLoop,
+    short: &dyn ClosedLoop,
+    plan: &Plan,
+    progress: Progress,
+) -> Result<Part> {
     let mut part = Part::default();
     let fig_seed = plan.seeds.first().copied();
     let mut jobs = Vec::new();
@@ -221,7 +227,7 @@ pub fn run(sim: &dyn ClosedLoop, plan: &Plan, progress: Progress) -> Result<Part
                 })
                 .collect();
             execute(
-                sim,
+                short,
                 &jobs,
                 plan.recovery_s,
                 "robustness Monte Carlo",
@@ -232,9 +238,9 @@ pub fn run(sim: &dyn ClosedLoop, plan: &Plan, progress: Progress) -> Result<Part
     };
 
     c2(plan, &done, &mut part)?;
-    c3(plan, &done, &robust, sim, &mut part)?;
+    c3(plan, &done, &robust, sim, short, &mut part)?;
     robustness_section(plan, &robust, &mut part)?;
-    c8(sim, plan, &mut part)?;
+    c8(short, plan, &mut part)?;
     figures(sim, plan, &done, &mut part)?;
     metrics_json(plan, &done, &robust, &mut part);
     part.components.insert(
@@ -352,10 +358,16 @@ fn c3(
     done: &[Done],
     robust: &[Done],
     sim: &dyn ClosedLoop,
+    short: &dyn ClosedLoop,
     part: &mut Part,
 ) -> Result<()> {
     let rule = DecisionRule::CLOSED_LOOP;
-    let cap = sim.startup_end();
+    let use_robust = plan.robustness.is_some() && !robust.is_empty();
+    let cap = if use_robust {
+        short.startup_end()
+    } else {
+        sim.startup_end()
+    };
     let settle = |m: &RunMetrics| Some(m.settling_time_s.unwrap_or(cap));
     // Prefer the robustness Monte Carlo (more seeds); start-up precedes every disturbance, so
     // one case suffices (using several identical start-ups would fake the seed count).
@@ -377,42 +389,89 @@ fn c3(
     } else {
         done
     };
+    type Getter<'a> = Box<dyn Fn(&RunMetrics) -> Option<f64> + 'a>;
+    let conv = move |m: &RunMetrics| Some(m.convergence_time_s.unwrap_or(cap));
+    let mut metrics: Vec<(&str, &str, Getter)> = vec![
+        ("convergence time", "s", Box::new(conv)),
+        (
+            "start-up RMS error",
+            "mrad",
+            Box::new(|m: &RunMetrics| Some(m.startup_error * 1e3)),
+        ),
+    ];
+    // The settling time (last exit from the band) enters the verdict only if some run settled:
+    // if none did, every value is the cap and the comparison says nothing.
+    let any_settled = pool.iter().any(|d| d.m.settling_time_s.is_some());
+    if any_settled {
+        metrics.push(("settling time", "s", Box::new(settle)));
+    }
     let mut comps = Vec::new();
     let mut ev = Vec::new();
-    for (case, noise) in sets {
-        let Some(base) = values(&select(pool, case, RAW, noise), settle) else {
-            continue;
-        };
-        for est in WITH_BKS {
-            let Some(cand) = values(&select(pool, case, est, noise), settle) else {
+    for (case, noise) in &sets {
+        let (case, noise) = (*case, *noise);
+        for (mname, unit, get) in &metrics {
+            let Some(base) = values(&select(pool, case, RAW, noise), get) else {
                 continue;
             };
-            let c = Comparison::new(
-                &[("estimator", est), ("noise", onoff(noise))],
-                "settling time after start-up (max over joints 1-3)",
-                &cand,
-                &base,
-                rule,
-            )?;
-            ev.push(format!(
-                "noise {}: {est} {:.3} s vs raw {:.3} s",
-                onoff(noise),
-                c.result.candidate_median,
-                c.result.baseline_median
-            ));
-            comps.push(c);
+            for est in WITH_BKS {
+                let Some(cand) = values(&select(pool, case, est, noise), get) else {
+                    continue;
+                };
+                let c = Comparison::new(
+                    &[
+                        ("metric", mname),
+                        ("estimator", est),
+                        ("noise", onoff(noise)),
+                    ],
+                    &format!("{mname} after start-up (max or RMS over joints 1-3)"),
+                    &cand,
+                    &base,
+                    rule,
+                )?;
+                ev.push(format!(
+                    "{mname}, noise {}: {est} {:.3} vs raw {:.3} {unit}",
+                    onoff(noise),
+                    c.result.candidate_median,
+                    c.result.baseline_median
+                ));
+                comps.push(c);
+            }
         }
     }
+    if !any_settled {
+        ev.push(format!(
+            "no run settled into the band max(2 % |e(0)|, 1e-4 rad) before {cap} s, so the settling time is reported but not compared"
+        ));
+    }
     let mut table = Table::new(
-        "Median settling time after start-up [s] (2 % band of the initial error, floor 1e-4 rad; capped at the start-up interval if not settled)",
-        &[&["case", "noise"][..], &plan.controllers[..]].concat(),
+        format!(
+            "Start-up, median over seeds of {source}: convergence time to 10 % of |e(0)| [s], start-up RMS error [mrad], settling time [s] (2 % band, floor 1e-4 rad; = {cap} s if not settled)"
+        ),
+        &[&["metric", "case", "noise"][..], &plan.controllers[..]].concat(),
     );
-    for &case in plan.cases.iter().take(1) {
-        for &noise in &plan.noise {
-            let mut row = vec![case.to_string(), onoff(noise).to_string()];
+    let all_metrics: Vec<(&str, Getter)> = vec![
+        ("convergence time", Box::new(conv)),
+        (
+            "start-up RMS error",
+            Box::new(|m: &RunMetrics| Some(m.startup_error * 1e3)),
+        ),
+        ("settling time", Box::new(settle)),
+    ];
+    for (mname, get) in &all_metrics {
+        for &(case, noise) in &sets {
+            let mut row = vec![
+                mname.to_string(),
+                case.to_string(),
+                onoff(noise).to_string(),
+            ];
             for ctl in &plan.controllers {
+                let src = if select(pool, case, ctl, noise).is_empty() {
+                    done
+                } else {
+                    pool
+                };
                 row.push(med_cell(
-                    values(&select(done, case, ctl, noise), settle),
+                    values(&select(src, case, ctl, noise), get),
                     1.0,
                     3,
                 ));
@@ -424,7 +483,7 @@ fn c3(
         "C3",
         claim_text("C3"),
         &format!(
-            "settling time = last exit from the band max(2 % |e(0)|, 1e-4 rad) within [0, {cap} s), max over joints 1-3, paired over seeds ({source}); {}",
+            "per (metric, estimator, noise), paired over seeds ({source}): convergence time (first entry into 10 % of |e(0)|, max over joints 1-3), start-up RMS error on [0, {cap} s), and the settling time (last exit from max(2 % |e(0)|, 1e-4 rad)) when any run settled; bks-* vs raw; {}",
             rule.describe()
         ),
         if ev.is_empty() { "no start-up runs".into() } else { format!("Median settling time: {}.", ev.join("; ")) },
@@ -433,7 +492,7 @@ fn c3(
     part.sections.push(Section {
         title: "Manipulator: start-up (C3)".into(),
         paragraphs: vec![format!(
-            "q(0) = q_d(0) + 0.05 rad on joints 1-3. Settling time as defined in `metrics`: the time after which |e| stays inside max(2 % of |e(0)|, 1e-4 rad) until {cap} s."
+            "q(0) = q_d(0) + 0.05 rad on joints 1-3. Definitions (module `metrics`): convergence time = first time |e| <= 10 % of |e(0)|; settling time = the time after which |e| stays inside max(2 % of |e(0)|, 1e-4 rad) until {cap} s; start-up RMS error over [0, {cap} s)."
         )],
         tables: vec![table],
         figures: Vec::new(),
@@ -501,6 +560,16 @@ fn c8(sim: &dyn ClosedLoop, plan: &Plan, part: &mut Part) -> Result<()> {
     let ctls = [RAW, BKS_SMOOTH, BKS_ADAPTIVE];
     let mut cost: Vec<Vec<f64>> = vec![Vec::new(); ctls.len()];
     let mut ctl_cost: Vec<Vec<f64>> = vec![Vec::new(); ctls.len()];
+    // One untimed warm-up run of each (caches, lazy initialisation).
+    for &controller in &ctls {
+        let spec = RunSpec {
+            case,
+            controller,
+            noise: false,
+            seed: 999,
+        };
+        sim.run(&spec).map_err(|e| sim_err(&spec, e))?;
+    }
     for r in 0..reps.max(1) {
         for (i, &controller) in ctls.iter().enumerate() {
             let spec = RunSpec {
@@ -928,7 +997,7 @@ mod tests {
 
     #[test]
     fn end_to_end_verdicts_follow_the_synthetic_numbers() {
-        let part = run(&Fake, &plan(), Progress::Hidden).unwrap();
+        let part = run(&Fake, &Fake, &plan(), Progress::Hidden).unwrap();
         let get = |id: &str| {
             part.claims
                 .iter()
@@ -980,7 +1049,7 @@ mod tests {
                 Err("diverged at t = 0.4 s".into())
             }
         }
-        let e = run(&Bad, &plan(), Progress::Hidden)
+        let e = run(&Bad, &Bad, &plan(), Progress::Hidden)
             .unwrap_err()
             .to_string();
         assert!(e.contains("diverged") && e.contains("controller"), "{e}");

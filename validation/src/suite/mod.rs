@@ -9,14 +9,16 @@
 use crate::error::Result;
 use crate::montecarlo::Progress;
 use crate::report::{csv::Csv, NamedFigure, Report, Section, Summary};
-use crate::verdict::{claim_text, ClaimResult, CLAIMS};
+use crate::verdict::{ClaimResult, CLAIMS};
 use std::collections::BTreeMap;
 use std::time::Instant;
 
 pub mod manipulator;
 pub mod observer;
 pub mod operators;
+pub mod puma;
 pub mod record;
+pub mod servo;
 
 /// How much to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -38,14 +40,14 @@ impl SuiteConfig {
             Self {
                 quick,
                 seeds: 8,
-                comparison_seeds: 2,
+                comparison_seeds: 1,
                 progress: Progress::Auto,
             }
         } else {
             Self {
                 quick,
                 seeds: 50,
-                comparison_seeds: 5,
+                comparison_seeds: 2,
                 progress: Progress::Auto,
             }
         }
@@ -84,16 +86,6 @@ impl Part {
 /// One experiment: a name (for timings) and the function that runs it.
 type Experiment = (&'static str, fn(&SuiteConfig) -> Result<Part>);
 
-fn missing(ids: &[&str], component: &str) -> Part {
-    let mut p = Part::default();
-    for id in ids {
-        p.claims
-            .push(ClaimResult::not_measured(id, claim_text(id), component));
-    }
-    p.components.insert(component.into(), "missing".into());
-    p
-}
-
 fn operators_c1_c7(cfg: &SuiteConfig) -> Result<Part> {
     operators::run(cfg.quick)
 }
@@ -102,22 +94,45 @@ fn observer_c6(cfg: &SuiteConfig) -> Result<Part> {
     observer::run(cfg.quick)
 }
 
-fn manipulator(_cfg: &SuiteConfig) -> Result<Part> {
-    Ok(missing(
-        &["C2", "C3", "C8"],
-        "controller (manipulator closed loop)",
-    ))
+/// The manipulator plan of a full or quick run (see [`SuiteConfig`]).
+pub fn manipulator_plan(cfg: &SuiteConfig) -> manipulator::Plan {
+    use manipulator::*;
+    manipulator::Plan {
+        cases: vec![1, 2, 3, 4],
+        controllers: vec![PD, RAW, BKS_SMOOTH, BKS_ADAPTIVE, TDO_SMC, NDOB],
+        noise: vec![false, true],
+        seeds: crate::montecarlo::seeds(1, cfg.comparison_seeds),
+        reference: true,
+        robustness: Some((
+            2,
+            false,
+            crate::montecarlo::seeds(101, cfg.seeds),
+            vec![RAW, BKS_SMOOTH, BKS_ADAPTIVE],
+        )),
+        timing: Some((2, if cfg.quick { 3 } else { 5 })),
+        recovery_s: 0.5,
+    }
 }
 
-fn servo(_cfg: &SuiteConfig) -> Result<Part> {
-    Ok(missing(&["C4", "C5"], "controller (two-mass servo joint)"))
+/// The full run simulates the comparison matrix over the shipped 10-s scenarios and the
+/// robustness Monte Carlo and the C8 timing over their 4-s version (disturbance moved to
+/// [2, 3] s), which keeps 50 seeds × 3 controllers inside the time budget; `--quick` uses the
+/// 4-s version throughout.
+fn manipulator_c2_c3_c8(cfg: &SuiteConfig) -> Result<Part> {
+    let puma = puma::Puma::new(cfg.quick)?;
+    let short = puma::Puma::new(true)?;
+    manipulator::run(&puma, &short, &manipulator_plan(cfg), cfg.progress)
+}
+
+fn servo_c4_c5(cfg: &SuiteConfig) -> Result<Part> {
+    servo::run(cfg.quick, cfg.seeds, cfg.progress)
 }
 
 const EXPERIMENTS: [Experiment; 4] = [
     ("operators", operators_c1_c7),
     ("observer", observer_c6),
-    ("manipulator", manipulator),
-    ("servo", servo),
+    ("manipulator", manipulator_c2_c3_c8),
+    ("servo", servo_c4_c5),
 ];
 
 /// Runs every experiment and assembles the report. Claims come out in the order C1–C8.

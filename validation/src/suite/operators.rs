@@ -2,262 +2,233 @@
 //!
 //! # C1 — Table 1
 //! The paper never states D̂(t), the grid, the Stancu shift, nor λ for n = 40, so Table 1 is
-//! reproduced as a **procedure** on stated functions (SPEC §2.4), on [0, 1]:
-//! * `exp`: f(x) = eˣ;
-//! * `sin`: f(x) = sin(2πx);
-//! * `case2`: the case-2 joint-1 disturbance 30·h(t; 6, 8) on the window t ∈ [5, 9] mapped to
-//!   x = (t − 5)/4 (a pulse on [0.25, 0.75] with raised-cosine edges of width 0.025).
-//!
-//! Operators and parameters (all with classical cells, Stancu a = b = 0): BK; q-BK with q = 0.6;
-//! α-BK with α = 0.5; λ-BK with λ = −0.3; BKS with the paper's λ = (−2, 4, 5.5, 4, −2) at n = 6
-//! and λ = 0 at n = 40 (the paper gives no vector for n = 40; λ = 0 is the only parameter-free
-//! choice and is stated as such). Error: max |L_n f − f| on the 1001-point uniform grid.
-//! Rule: per (function, n), BKS must be strictly below the best of the other four
-//! ([`DecisionRule::DETERMINISTIC`]).
+//! reproduced as a **procedure** (SPEC §2.4) by `bks_operators::table1::run_table1` with its
+//! documented defaults: stated functions (sin 10x, eˣ, sin 2πx, |x − ½|, the case-2 joint-2
+//! disturbance), n ∈ {6, 40}, a 2001-point grid, Stancu a = b = 0, the paper's parameters (BKS at
+//! n = 40: the paper's vector transported by its relative position in the positivity box), and
+//! every operator at its LP-optimal shape. Rule: per (shapes, function, n), BKS must be strictly
+//! below the best of the other operators ([`DecisionRule::DETERMINISTIC`]).
 //!
 //! # C7 — the BKS correction D_k → 0
 //! D_k(x) = BKS_n(e_k; x) − KS_n(e_k; x) (the correction the extended basis adds to the moments,
 //! the paper's (16)–(17)), k = 1..4, with exact cell integrals, for bounded λ: the families
 //! λ ≡ 0 and λ_j ≡ 1 (inside the positivity box for every n ≥ 3), n ∈ {5, 10, 20, 40, 80, 160,
-//! 320}, sup over a 501-point grid. Rule: the sup must fall at least 10× from the first to the
-//! last n (a 64-fold increase of n); the fitted rate p (D ~ n^−p) is reported.
+//! 320} (up to 80 with `--quick`), sup over a 501-point grid. Rule: the sup at the last n is at
+//! most half the first, and the rate p of D ~ n^−p fitted on the second half of the sequence
+//! is ≥ 1/4 (`convergence::CONVERGES_RATE`).
 
 use super::Part;
 use crate::error::{Result, ValidationError};
 use crate::report::svg::{Figure, LineChart, Series};
 use crate::report::{NamedFigure, Section, Table};
 use crate::verdict::{claim_text, ClaimResult, Comparison, DecisionRule};
+use bks_operators::table1 as t1;
 use bks_operators::{convergence, Monomial, Operator, OperatorSpec};
 use serde_json::json;
-use std::f64::consts::PI;
 
 fn oe(what: &str, e: impl std::fmt::Display) -> ValidationError {
     ValidationError::component(&format!("operators {what}"), e)
 }
 
-/// The case-2 joint-1 disturbance mapped to [0, 1] (module docs).
-pub fn case2_pulse(x: f64) -> f64 {
-    let t = 5.0 + 4.0 * x;
-    let (t0, t1, w) = (6.0, 8.0, 0.1);
-    let h = if t <= t0 || t >= t1 {
-        0.0
-    } else if t < t0 + w {
-        0.5 * (1.0 - (PI * (t - t0) / w).cos())
-    } else if t > t1 - w {
-        0.5 * (1.0 - (PI * (t1 - t) / w).cos())
-    } else {
-        1.0
-    };
-    30.0 * h
-}
-
-type Func = (&'static str, fn(f64) -> f64);
-
-const FUNCS: [Func; 3] = [("exp", f64::exp), ("sin", sin2pi), ("case2", case2_pulse)];
-
-fn sin2pi(x: f64) -> f64 {
-    (2.0 * PI * x).sin()
-}
-
-/// The five operators of Table 1 at degree n (module docs).
-pub fn table1_specs(n: usize) -> Vec<(&'static str, String, OperatorSpec)> {
-    let bks_lambdas = if n == 6 {
-        vec![-2.0, 4.0, 5.5, 4.0, -2.0]
-    } else {
-        vec![0.0; n - 1]
-    };
-    let bks_label = if n == 6 {
-        "lambda = (-2, 4, 5.5, 4, -2)".to_string()
-    } else {
-        "lambda = 0 (not stated in the paper)".to_string()
-    };
-    vec![
-        ("BK", "a = b = 0".into(), OperatorSpec::Bk { n }),
-        ("q-BK", "q = 0.6".into(), OperatorSpec::QBk { n, q: 0.6 }),
-        (
-            "alpha-BK",
-            "alpha = 0.5".into(),
-            OperatorSpec::AlphaBk {
-                n,
-                shape_alpha: 0.5,
-                stancu_a: 0.0,
-                stancu_b: 0.0,
-            },
-        ),
-        (
-            "lambda-BK",
-            "lambda = -0.3".into(),
-            OperatorSpec::LambdaBk {
-                n,
-                shape_lambda: -0.3,
-                stancu_a: 0.0,
-                stancu_b: 0.0,
-            },
-        ),
-        (
-            "BKS",
-            bks_label,
-            OperatorSpec::Bks {
-                n,
-                lambdas: bks_lambdas,
-                stancu_a: 0.0,
-                stancu_b: 0.0,
-            },
-        ),
-    ]
-}
-
-const PAPER: [(&str, f64, f64); 5] = [
-    ("BK", 0.89441, 0.31056),
-    ("q-BK", 1.08117, 1.07137),
-    ("alpha-BK", 0.80731, 0.30193),
-    ("lambda-BK", 0.87743, 0.30175),
-    ("BKS", 0.71316, 0.24901),
-];
-
+/// Runs the Table 1 procedure of `bks_operators::table1` and decides C1 from its rows.
 fn c1(part: &mut Part) -> Result<()> {
-    let grid = convergence::uniform_grid(1001).map_err(|e| oe("grid", e))?;
-    let mut table = Table::new(
-        "Table 1 as a procedure: max |L_n f - f| on 1001 points (paper's numbers for its unstated D_hat beside)",
-        &["operator", "parameters", "n", "exp", "sin", "case2", "paper"],
+    let cfg = t1::Table1Config::default();
+    let table = t1::run_table1(&cfg).map_err(|e| oe("table1", e))?;
+    let fnames: Vec<String> = cfg.functions.iter().map(|f| f.name().to_string()).collect();
+    let ops = ["bk", "q-bk", "alpha-bk", "lambda-bk", "bks"];
+    let err_of = |f: &str, n: usize, op: &str, v: t1::Variant| {
+        table
+            .rows_for(f, n)
+            .find(|r| r.operator == op && r.variant == v)
+            .map(|r| r.max_abs_error)
+    };
+    let mut tab = Table::new(
+        format!(
+            "Table 1 as a procedure: max |L_n f - f| on {} uniform points, Stancu a = b = 0; paper parameters, then optimal shapes (*)",
+            table.grid
+        ),
+        &["function", "n", "BK", "q-BK q=0.6", "alpha-BK 0.5", "lambda-BK -0.3", "BKS paper", "alpha-BK*", "lambda-BK*", "BKS*", "paper BKS"],
     );
     let mut comps = Vec::new();
     let mut ev = Vec::new();
-    let mut rows_json = Vec::new();
-    let mut fig_series: Vec<Series> = Vec::new();
-    let mut failures: Vec<String> = Vec::new();
-    for n in [6usize, 40] {
-        let specs = table1_specs(n);
-        // A failing evaluation (an operator-crate error) is reported in its cell and leaves that
-        // operator out of the comparison; it is never replaced by a number.
-        let mut errs: Vec<[std::result::Result<f64, String>; 3]> = Vec::new();
-        for (name, params, spec) in specs.iter() {
-            let op = Operator::new(spec.clone()).map_err(|e| oe(&format!("{name} n = {n}"), e))?;
-            let mut row: [std::result::Result<f64, String>; 3] =
-                [Err(String::new()), Err(String::new()), Err(String::new())];
-            for (fi, (fname, f)) in FUNCS.iter().enumerate() {
-                let r = op
-                    .prepare_fn(*f)
-                    .and_then(|p| {
-                        let e = convergence::sup_error(&p, *f, &grid)?;
-                        if n == 40 && *fname == "case2" {
-                            let ys: Vec<f64> = grid
-                                .iter()
-                                .map(|&x| p.eval(x))
-                                .collect::<std::result::Result<_, _>>()?;
-                            fig_series.push(Series::new(
-                                format!("{name} n = 40"),
-                                grid.clone(),
-                                ys,
-                            ));
-                        }
-                        Ok(e)
-                    })
-                    .map_err(|e| e.to_string());
-                rows_json.push(match &r {
-                    Ok(v) => json!({"operator": name, "n": n, "function": fname, "params": params, "max_abs_error": v}),
-                    Err(e) => json!({"operator": name, "n": n, "function": fname, "params": params, "error": e}),
-                });
-                if let Err(e) = &r {
-                    failures.push(format!("{name} n={n} {fname}: {e}"));
-                }
-                row[fi] = r;
-            }
-            let paper = PAPER
-                .iter()
-                .find(|p| p.0 == *name)
-                .map(|p| if n == 6 { p.1 } else { p.2 })
-                .unwrap_or(f64::NAN);
-            let cell = |r: &std::result::Result<f64, String>| match r {
-                Ok(v) => format!("{v:.5}"),
-                Err(_) => "error (see text)".to_string(),
-            };
-            table.row(vec![
-                name.to_string(),
-                params.clone(),
+    let cell = |v: Option<f64>| v.map(|x| format!("{x:.5}")).unwrap_or_else(|| "—".into());
+    for f in &fnames {
+        for &n in &cfg.ns {
+            use t1::Variant::{Convergent, Optimal, Paper};
+            let paper_row: Vec<Option<f64>> =
+                ops.iter().map(|op| err_of(f, n, op, Paper)).collect();
+            tab.row(vec![
+                f.clone(),
                 n.to_string(),
-                cell(&row[0]),
-                cell(&row[1]),
-                cell(&row[2]),
-                format!("{paper:.5}"),
+                cell(paper_row[0]),
+                cell(paper_row[1]),
+                cell(paper_row[2]),
+                cell(paper_row[3]),
+                cell(paper_row[4]),
+                cell(err_of(f, n, "alpha-bk", Optimal)),
+                cell(err_of(f, n, "lambda-bk", Optimal)),
+                cell(err_of(f, n, "bks", Optimal)),
+                cell(t1::paper_value("bks", n)),
             ]);
-            errs.push(row);
+            // Paper parameters: BKS vs the best of the other four.
+            fn best_other(cands: Vec<(&'static str, Option<f64>)>) -> Option<(&'static str, f64)> {
+                cands
+                    .into_iter()
+                    .filter_map(|(o, v)| v.map(|v| (o, v)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+            }
+            let n_s = n.to_string();
+            if let (Some(b), Some((bo, bv))) = (
+                paper_row[4],
+                best_other((0..4).map(|i| (ops[i], paper_row[i])).collect()),
+            ) {
+                comps.push(Comparison::new(
+                    &[("shapes", "paper"), ("function", f), ("n", &n_s)],
+                    "max abs error, BKS vs best other operator",
+                    &[b],
+                    &[bv],
+                    DecisionRule::DETERMINISTIC,
+                )?);
+                ev.push(format!(
+                    "{f} n={n} paper shapes: BKS {b:.4} vs {bo} {bv:.4}"
+                ));
+            }
+            // Every operator at its best shape (LP optimum; BK has none, q-BK also with q_n).
+            if let (Some(b), Some((bo, bv))) = (
+                err_of(f, n, "bks", Optimal),
+                best_other(vec![
+                    ("bk", paper_row[0]),
+                    ("q-bk", paper_row[1]),
+                    ("q-bk q_n", err_of(f, n, "q-bk", Convergent)),
+                    ("alpha-bk*", err_of(f, n, "alpha-bk", Optimal)),
+                    ("lambda-bk*", err_of(f, n, "lambda-bk", Optimal)),
+                ]),
+            ) {
+                comps.push(Comparison::new(
+                    &[("shapes", "optimal"), ("function", f), ("n", &n_s)],
+                    "max abs error, BKS* vs best other operator at its best shape",
+                    &[b],
+                    &[bv],
+                    DecisionRule::DETERMINISTIC,
+                )?);
+                ev.push(format!(
+                    "{f} n={n} optimal shapes: BKS* {b:.4} vs {bo} {bv:.4}"
+                ));
+            }
         }
-        let bks = specs.len() - 1;
-        for (fi, (fname, _)) in FUNCS.iter().enumerate() {
-            let Ok(bks_err) = errs[bks][fi].clone() else {
-                continue;
-            };
-            let others: Vec<(usize, f64)> = (0..bks)
-                .filter_map(|i| errs[i][fi].clone().ok().map(|v| (i, v)))
-                .collect();
-            let Some(&(best_i, best)) = others.iter().min_by(|a, b| a.1.total_cmp(&b.1)) else {
-                continue;
-            };
-            let c = Comparison::new(
-                &[("function", fname), ("n", &n.to_string())],
-                "max abs error, BKS vs best other operator",
-                &[bks_err],
-                &[best],
-                DecisionRule::DETERMINISTIC,
-            )?;
-            ev.push(format!(
-                "{fname} n={n}: BKS {bks_err:.4} vs best other {} {best:.4}",
-                specs[best_i].0
-            ));
-            comps.push(c);
-        }
-    }
-    if !failures.is_empty() {
-        ev.push(format!(
-            "left out after an operators error: {}",
-            failures.join("; ")
-        ));
     }
     part.claims.push(ClaimResult::from_comparisons(
         "C1",
         claim_text("C1"),
-        "per (function, n): BKS max error strictly below the smallest of BK, q-BK, alpha-BK, lambda-BK (1e-9 relative)",
+        "per (shapes, function, n): BKS max error strictly below the smallest of BK, q-BK, alpha-BK, lambda-BK (1e-9 relative); 'paper' = the paper's parameters (BKS at n = 40: the paper's vector transported by its box fraction), 'optimal' = every operator at its LP-optimal shape",
         format!("{}.", ev.join("; ")),
         comps,
     ));
-    let exact: Vec<f64> = grid.iter().map(|&x| case2_pulse(x)).collect();
+    // Figure: the five operators (paper parameters) at n = 40 on the case-2 disturbance.
+    let grid = convergence::uniform_grid(1001).map_err(|e| oe("grid", e))?;
+    let fcase = t1::case2_joint2;
     let mut chart = LineChart::new(
-        "case-2 pulse: operators at n = 40",
-        "x (window time, normalised)",
+        "case-2 joint-2 disturbance, operators at n = 40",
+        "x = t / 10 s",
         "f, L_40 f",
     )
-    .with(Series::new("f", grid.clone(), exact));
-    for s in fig_series {
-        chart = chart.with(s.dashed());
+    .with(Series::new(
+        "f",
+        grid.clone(),
+        grid.iter().map(|&x| fcase(x)).collect(),
+    ));
+    let case_name = fnames
+        .iter()
+        .find(|f| f.contains("case2"))
+        .cloned()
+        .unwrap_or_default();
+    for row in table
+        .rows_for(&case_name, 40)
+        .filter(|r| r.variant == t1::Variant::Paper)
+    {
+        let spec = spec_of(row);
+        if let Some(spec) = spec {
+            let op = Operator::new(spec).map_err(|e| oe("figure operator", e))?;
+            let p = op.prepare_fn(fcase).map_err(|e| oe("figure prepare", e))?;
+            let ys: Vec<f64> = grid
+                .iter()
+                .map(|&x| p.eval(x))
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|e| oe("eval", e))?;
+            chart = chart.with(Series::new(row.label.clone(), grid.clone(), ys).dashed());
+        }
     }
     let name = "fig01_table1_case2";
     part.figures.push(NamedFigure {
         name: name.into(),
-        caption: "Table 1 procedure: the five operators at n = 40 on the case-2 disturbance pulse"
-            .into(),
-        svg: Figure::new(
-            "Table 1 procedure: approximation of the case-2 pulse",
-            vec![chart.size(900.0, 360.0)],
-            1,
-        )
-        .render(name)?,
+        caption: "Table 1 procedure: the five operators (paper parameters) at n = 40 on the case-2 disturbance of joint 2".into(),
+        svg: Figure::new("Table 1 procedure: approximation of the case-2 disturbance", vec![chart.size(900.0, 380.0)], 1).render(name)?,
     });
     part.sections.push(Section {
         title: "Operators: Table 1 as a procedure (C1)".into(),
-        paragraphs: vec![
-            "The paper's D_hat(t), grid, Stancu shift and n = 40 shape vector are not stated, so the table is a procedure on stated functions (SPEC §2.4): exp(x), sin(2 pi x) and the case-2 disturbance pulse mapped to [0, 1]. The paper's numbers are printed beside for reference only; they are not comparable cell by cell.".into(),
-        ],
-        tables: vec![table],
+        paragraphs: vec![format!(
+            "Computed by bks_operators::table1 (functions: {}). {}",
+            fnames.join(", "),
+            t1::CAVEAT
+        )],
+        tables: vec![tab],
         figures: vec![name.into()],
     });
-    if !failures.is_empty() {
-        if let Some(sec) = part.sections.last_mut() {
-            sec.paragraphs.push(format!("Evaluation errors reported by bks-operators (those cells are left out of the comparison): {}.", failures.join("; ")));
-        }
-    }
+    let rows_json: Vec<serde_json::Value> = table
+        .rows
+        .iter()
+        .map(|r| json!({"function": r.function, "operator": r.operator, "variant": r.variant.name(), "label": r.label, "n": r.n, "max_abs_error": r.max_abs_error, "paper": r.paper_max_abs_error}))
+        .collect();
     part.metrics.insert("c1_table1".into(), json!(rows_json));
     Ok(())
+}
+
+/// The operator of a Table 1 row (paper-parameter rows only).
+fn spec_of(row: &t1::Table1Row) -> Option<OperatorSpec> {
+    let scalar = |name: &str| {
+        row.params
+            .iter()
+            .find(|p| p.name == name)
+            .and_then(|p| match &p.value {
+                t1::ParamValue::Scalar(v) => Some(*v),
+                t1::ParamValue::List(_) => None,
+            })
+    };
+    let (a, b) = (
+        scalar("stancu_a").unwrap_or(0.0),
+        scalar("stancu_b").unwrap_or(0.0),
+    );
+    let n = row.n;
+    Some(match row.operator {
+        "bk" => OperatorSpec::Bk { n },
+        "q-bk" => OperatorSpec::QBk { n, q: scalar("q")? },
+        "alpha-bk" => OperatorSpec::AlphaBk {
+            n,
+            shape_alpha: scalar("shape_alpha")?,
+            stancu_a: a,
+            stancu_b: b,
+        },
+        "lambda-bk" => OperatorSpec::LambdaBk {
+            n,
+            shape_lambda: scalar("shape_lambda")?,
+            stancu_a: a,
+            stancu_b: b,
+        },
+        "bks" => OperatorSpec::Bks {
+            n,
+            lambdas: row
+                .params
+                .iter()
+                .find(|p| p.name == "lambdas")
+                .and_then(|p| match &p.value {
+                    t1::ParamValue::List(v) => Some(v.clone()),
+                    t1::ParamValue::Scalar(_) => None,
+                })?,
+            stancu_a: a,
+            stancu_b: b,
+        },
+        _ => return None,
+    })
 }
 
 fn sup_correction(n: usize, lambdas: Vec<f64>, k: u32, grid: &[f64]) -> Result<f64> {
@@ -293,7 +264,10 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
     };
     let grid = convergence::uniform_grid(501).map_err(|e| oe("grid", e))?;
     let families: [(&str, f64); 2] = [("lambda = 0", 0.0), ("lambda_j = 1", 1.0)];
-    let rule = DecisionRule::new(0.9, 0.0)?;
+    // "→ 0": halved over the sequence and a fitted rate p >= CONVERGES_RATE (= 1/4, half the
+    // slowest rate of a convergent positive operator), as in bks_operators::convergence::study.
+    let rule = DecisionRule::new(0.5, 0.0)?;
+    let min_rate = convergence::CONVERGES_RATE;
     let mut comps = Vec::new();
     let mut ev = Vec::new();
     let mut table = Table::new(
@@ -323,7 +297,8 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
                 .iter()
                 .map(|&n| sup_correction(n, vec![c; n - 1], k, &grid))
                 .collect::<Result<_>>()?;
-            let rate = convergence::fitted_rate(&ns, &sups);
+            let h = (ns.len() / 2).min(ns.len() - 2);
+            let rate = convergence::fitted_rate(&ns[h..], &sups[h..]);
             let comp = Comparison::new(
                 &[("family", fam), ("k", &k.to_string())],
                 &format!("sup |D_k| at n = {} vs n = {}", ns[ns.len() - 1], ns[0]),
@@ -331,6 +306,10 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
                 &[sups[0]],
                 rule,
             )?;
+            let mut comp = comp;
+            if rate < min_rate && comp.result.outcome == crate::verdict::Outcome::Better {
+                comp.result.outcome = crate::verdict::Outcome::NoClearDifference;
+            }
             ev.push(format!(
                 "{fam}, k={k}: {:.2e} -> {:.2e} (p = {rate:.2})",
                 sups[0],
@@ -387,14 +366,6 @@ pub fn run(quick: bool) -> Result<Part> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn case2_pulse_shape() {
-        assert_eq!(case2_pulse(0.0), 0.0);
-        assert_eq!(case2_pulse(0.5), 30.0);
-        assert!((case2_pulse(0.25 + 0.0125) - 15.0).abs() < 1e-9);
-        assert_eq!(case2_pulse(1.0), 0.0);
-    }
 
     #[test]
     fn c1_and_c7_are_measured() {

@@ -41,6 +41,9 @@ pub struct RunMetrics {
     pub startup_error: f64,
     /// Max over the disturbed joints of the settling time, s; `None` if one did not settle.
     pub settling_time_s: Option<f64>,
+    /// Max over the disturbed joints of the convergence time (10 % of |e(0)|), s; `None` if one
+    /// never got there.
+    pub convergence_time_s: Option<f64>,
     /// RMS over the disturbed joints of the window estimation error (None without D̂).
     pub window_estimation_error: Option<f64>,
     /// RMS over the disturbed joints of the whole-run estimation error.
@@ -102,6 +105,7 @@ impl RunRecord {
             v.map(|v| metrics::rms_of(&v)).transpose()
         };
         let settle: Option<Vec<f64>> = joints[..k].iter().map(|m| m.settling_time_s).collect();
+        let conv: Option<Vec<f64>> = joints[..k].iter().map(|m| m.convergence_time_s).collect();
         Ok(RunMetrics {
             window_error: fold(&|m| m.window_rms_error)?,
             rms_error: fold(&|m| m.rms_error)?,
@@ -111,6 +115,7 @@ impl RunRecord {
                 .fold(0.0, f64::max),
             startup_error: fold(&|m| m.startup_rms_error)?,
             settling_time_s: settle.map(|v| v.into_iter().fold(0.0, f64::max)),
+            convergence_time_s: conv.map(|v| v.into_iter().fold(0.0, f64::max)),
             window_estimation_error: fold_opt(&|m| m.window_estimation_rms_error)?,
             estimation_error: fold_opt(&|m| m.estimation_rms_error)?,
             effort: joints.iter().map(|m| m.effort_integral).sum(),

@@ -16,7 +16,7 @@
 //! State x = [θ, ω, a] (position, velocity, acceleration), measurement y = Hx = θ, transition
 //! F = [[1, T, T²/2], [0, 1, T], [0, 0, 1]], filter x̂(k) = (I−KH)F x̂(k−1) + K y(k).
 //! In the dimensionless state [θ, Tω, T²a/2] the gain is [α, β, γ] and
-//! F′ = [[1,1,1],[0,1,2],[0,0,1]], so nothing but the output scaling depends on T.
+//! `F′ = [[1,1,1],[0,1,2],[0,0,1]]`, so nothing but the output scaling depends on T.
 //!
 //! **Transfer functions.** With w = z − 1, (zI − F′)⁻¹ = I/w + N/w² + N²/w³ (F′ = I + N) and
 //! Sherman–Morrison on zI − F′ + K′[1 1 1] give z(zI − A′)⁻¹K′ = z·v(w)/D(w) with

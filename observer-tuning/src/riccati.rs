@@ -7,7 +7,7 @@
 //! index is λ = T²σ_w/σ_v (50). The a-priori covariance P solves
 //! P = F P Fᵀ − F P Hᵀ(H P Hᵀ + σ_v²)⁻¹ H P Fᵀ + σ_w² Γ Γᵀ and K = P Hᵀ (H P Hᵀ + σ_v²)⁻¹.
 //!
-//! Solved in the dimensionless state [θ, Tω, T²a/2]/σ_v, where F′ = [[1,1,1],[0,1,2],[0,0,1]],
+//! Solved in the dimensionless state [θ, Tω, T²a/2]/σ_v, where `F′ = [[1,1,1],[0,1,2],[0,0,1]]`,
 //! Γ′σ_w = λ·[½, 1, ½] and R = 1, by the structure-preserving doubling algorithm (SDA; Chu, Fan &
 //! Lin 2005), which converges quadratically. nalgebra only; no other linear-algebra dependency.
 

@@ -1,14 +1,444 @@
-//! `bks approx` (DESIGN §3). Not implemented yet.
+//! `bks approx` (DESIGN §3): evaluate L_n(f; x) for one operator of `bks-operators`.
+//!
+//! ```text
+//! bks approx --operator OP --n N [params] (--function EXPR | --samples CSV) (--x LIST | --grid M) [--json]
+//! ```
+//! OP ∈ `bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu`. Parameters (SPEC §1):
+//! `--stancu-a`, `--stancu-b` (ks, alpha-bk, lambda-bk, bks; default 0), `--q` (q-bk, required),
+//! `--shape-alpha` (alpha-bk, required), `--shape-lambda` (lambda-bk, required), `--lambdas`
+//! (bks; n−1 values; default the paper's (−2,4,5.5,4,−2) for n = 6 and all zeros otherwise),
+//! `--polya`, `--node-beta`, `--node-gamma`, `--schurer-p` (stancu; default 0). A flag that is
+//! not a parameter of OP is an error. `--allow-nonpositive` is the explicit opt-in for shapes
+//! outside their positivity ranges.
+//!
+//! `--function` is an evalexpr expression in `x` (floats: write `1.0/3.0`, integer division
+//! truncates); `exp ln sqrt sin cos tan abs tanh atan` and the constants `pi`, `e` are
+//! available besides evalexpr's `math::*`. `--samples` is a CSV of `t,f` rows (optional header,
+//! `#` comments); the operator is then applied to the piecewise-linear interpolant.
+//!
+//! JSON keys: operator, n, params, degree, positive, x, value, exact and max_abs_error (with
+//! `--function`; `null` with `--samples`, which report interpolant and
+//! max_abs_error_vs_interpolant instead).
+
+use super::common::{parse_list, print_json};
+use anyhow::{anyhow, bail, Context, Result};
+use bks_operators::{
+    Error as OpError, Func, Operator, OperatorSpec, Prepared, Samples, ShapePolicy,
+};
+use evalexpr::{
+    build_operator_tree, ContextWithMutableFunctions, ContextWithMutableVariables,
+    DefaultNumericTypes, Function, HashMapContext, Node, Value,
+};
+use serde_json::{json, Value as Json};
+use std::cell::RefCell;
+
+/// Operator selection and parameters, shared by `approx` and `moments`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct OperatorArgs {
+    /// Operator: bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu.
+    #[arg(long)]
+    pub operator: String,
+    /// Degree n (m for stancu).
+    #[arg(long)]
+    pub n: usize,
+    /// Stancu cell shift a (0 <= a <= b).
+    #[arg(long, allow_hyphen_values = true)]
+    pub stancu_a: Option<f64>,
+    /// Stancu cell shift b.
+    #[arg(long, allow_hyphen_values = true)]
+    pub stancu_b: Option<f64>,
+    /// BKS shape parameters, n-1 comma-separated values (use --lambdas=-2,4,...).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lambdas: Option<String>,
+    /// alpha-Bernstein shape in [0, 1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub shape_alpha: Option<f64>,
+    /// lambda-Bernstein shape in [-n, 1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub shape_lambda: Option<f64>,
+    /// q in (0, 1].
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<f64>,
+    /// Polya increment (stancu), >= 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub polya: Option<f64>,
+    /// Node shift beta (stancu).
+    #[arg(long, allow_hyphen_values = true)]
+    pub node_beta: Option<f64>,
+    /// Node shift gamma (stancu).
+    #[arg(long, allow_hyphen_values = true)]
+    pub node_gamma: Option<f64>,
+    /// Schurer extension p (stancu).
+    #[arg(long)]
+    pub schurer_p: Option<usize>,
+    /// Explicit opt-in: accept shape parameters outside their positivity ranges.
+    #[arg(long)]
+    pub allow_nonpositive: bool,
+}
+
+/// Maps a library error to a one-line message naming the offending flag.
+pub fn flag_error(e: OpError) -> anyhow::Error {
+    let flag = match &e {
+        OpError::OutOfRange { name, .. } => format!("--{}", name.replace('_', "-")),
+        OpError::ShapeOutsideBox { .. }
+        | OpError::WrongCount {
+            name: "lambdas", ..
+        } => "--lambdas".into(),
+        OpError::StancuOrder { .. } => "--stancu-a/--stancu-b".into(),
+        OpError::Samples { .. } | OpError::OutsideSamples { .. } => "--samples".into(),
+        OpError::NonFiniteFunction { .. } | OpError::Quadrature { .. } => "--function".into(),
+        _ => "bks".into(),
+    };
+    anyhow!("{flag}: {e}")
+}
+
+impl OperatorArgs {
+    /// Builds the [`OperatorSpec`], rejecting flags that do not belong to the operator.
+    pub fn spec(&self) -> Result<OperatorSpec> {
+        let op = self.operator.as_str();
+        let given: [(&str, bool); 10] = [
+            ("--stancu-a", self.stancu_a.is_some()),
+            ("--stancu-b", self.stancu_b.is_some()),
+            ("--lambdas", self.lambdas.is_some()),
+            ("--shape-alpha", self.shape_alpha.is_some()),
+            ("--shape-lambda", self.shape_lambda.is_some()),
+            ("--q", self.q.is_some()),
+            ("--polya", self.polya.is_some()),
+            ("--node-beta", self.node_beta.is_some()),
+            ("--node-gamma", self.node_gamma.is_some()),
+            ("--schurer-p", self.schurer_p.is_some()),
+        ];
+        let allowed: &[&str] = match op {
+            "bernstein" | "bk" => &[],
+            "ks" => &["--stancu-a", "--stancu-b"],
+            "q-bk" => &["--q"],
+            "alpha-bk" => &["--stancu-a", "--stancu-b", "--shape-alpha"],
+            "lambda-bk" => &["--stancu-a", "--stancu-b", "--shape-lambda"],
+            "bks" => &["--stancu-a", "--stancu-b", "--lambdas"],
+            "stancu" => &["--polya", "--node-beta", "--node-gamma", "--schurer-p"],
+            other => bail!(
+                "--operator: `{other}` is not an operator; allowed: bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu"
+            ),
+        };
+        for (flag, on) in given {
+            if on && !allowed.contains(&flag) {
+                bail!("{flag} is not a parameter of --operator {op}");
+            }
+        }
+        let n = self.n;
+        let a = self.stancu_a.unwrap_or(0.0);
+        let b = self.stancu_b.unwrap_or(0.0);
+        let need = |v: Option<f64>, flag: &str| {
+            v.ok_or_else(|| anyhow!("{flag} is required for --operator {op}"))
+        };
+        Ok(match op {
+            "bernstein" => OperatorSpec::Bernstein { n },
+            "bk" => OperatorSpec::Bk { n },
+            "ks" => OperatorSpec::Ks {
+                n,
+                stancu_a: a,
+                stancu_b: b,
+            },
+            "q-bk" => OperatorSpec::QBk {
+                n,
+                q: need(self.q, "--q")?,
+            },
+            "alpha-bk" => OperatorSpec::AlphaBk {
+                n,
+                shape_alpha: need(self.shape_alpha, "--shape-alpha")?,
+                stancu_a: a,
+                stancu_b: b,
+            },
+            "lambda-bk" => OperatorSpec::LambdaBk {
+                n,
+                shape_lambda: need(self.shape_lambda, "--shape-lambda")?,
+                stancu_a: a,
+                stancu_b: b,
+            },
+            "bks" => {
+                let lambdas = match &self.lambdas {
+                    Some(text) => parse_list("--lambdas", text)?,
+                    None if n == 6 => bks_operators::basis::extended::PAPER_LAMBDAS_N6.to_vec(),
+                    None => vec![0.0; n.saturating_sub(1)],
+                };
+                OperatorSpec::Bks {
+                    n,
+                    lambdas,
+                    stancu_a: a,
+                    stancu_b: b,
+                }
+            }
+            _ => OperatorSpec::Stancu {
+                n,
+                schurer_p: self.schurer_p.unwrap_or(0),
+                polya: self.polya.unwrap_or(0.0),
+                node_beta: self.node_beta.unwrap_or(0.0),
+                node_gamma: self.node_gamma.unwrap_or(0.0),
+            },
+        })
+    }
+
+    /// Builds and validates the operator.
+    pub fn build(&self) -> Result<Operator> {
+        let policy = if self.allow_nonpositive {
+            ShapePolicy::AllowNonpositive
+        } else {
+            ShapePolicy::PositiveOnly
+        };
+        Operator::with_policy(self.spec()?, policy).map_err(flag_error)
+    }
+}
+
+/// The operator's parameters as JSON.
+pub fn params_json(spec: &OperatorSpec) -> Json {
+    match spec {
+        OperatorSpec::Ks {
+            stancu_a, stancu_b, ..
+        } => json!({"stancu_a": stancu_a, "stancu_b": stancu_b}),
+        OperatorSpec::QBk { q, .. } => json!({ "q": q }),
+        OperatorSpec::AlphaBk {
+            shape_alpha,
+            stancu_a,
+            stancu_b,
+            ..
+        } => {
+            json!({"shape_alpha": shape_alpha, "stancu_a": stancu_a, "stancu_b": stancu_b})
+        }
+        OperatorSpec::LambdaBk {
+            shape_lambda,
+            stancu_a,
+            stancu_b,
+            ..
+        } => {
+            json!({"shape_lambda": shape_lambda, "stancu_a": stancu_a, "stancu_b": stancu_b})
+        }
+        OperatorSpec::Bks {
+            lambdas,
+            stancu_a,
+            stancu_b,
+            ..
+        } => {
+            json!({"lambdas": lambdas, "stancu_a": stancu_a, "stancu_b": stancu_b})
+        }
+        OperatorSpec::Stancu {
+            schurer_p,
+            polya,
+            node_beta,
+            node_gamma,
+            ..
+        } => {
+            json!({"schurer_p": schurer_p, "polya": polya, "node_beta": node_beta, "node_gamma": node_gamma})
+        }
+        _ => json!({}),
+    }
+}
+
+/// Parses `--x LIST`, checking every point is in [0, 1].
+pub fn parse_x(text: &str) -> Result<Vec<f64>> {
+    let xs = parse_list("--x", text)?;
+    for (i, x) in xs.iter().enumerate() {
+        if !(0.0..=1.0).contains(x) {
+            bail!("--x: item {} is {x}; allowed: [0, 1]", i + 1);
+        }
+    }
+    Ok(xs)
+}
 
 /// Arguments of `bks approx`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    /// The operator and its parameters.
+    #[command(flatten)]
+    pub op: OperatorArgs,
+    /// f as an expression in x (evalexpr syntax).
+    #[arg(long, conflicts_with = "samples")]
+    pub function: Option<String>,
+    /// f as a CSV file of t,f samples (piecewise-linear interpolant).
+    #[arg(long)]
+    pub samples: Option<std::path::PathBuf>,
+    /// Evaluation points, comma-separated, in [0, 1].
+    #[arg(long, conflicts_with = "grid", allow_hyphen_values = true)]
+    pub x: Option<String>,
+    /// Evaluate on the uniform grid of M >= 2 points of [0, 1].
+    #[arg(long)]
+    pub grid: Option<usize>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
 }
 
+/// A named unary function offered to `--function` expressions.
+type Unary = (&'static str, fn(f64) -> f64);
+
+/// A parsed `--function` expression f(x).
+pub struct Expr {
+    tree: Node<DefaultNumericTypes>,
+    ctx: RefCell<HashMapContext<DefaultNumericTypes>>,
+}
+
+impl Expr {
+    /// Parses `text` and checks that it evaluates to a number at x = 0.5.
+    pub fn parse(text: &str) -> Result<Self> {
+        let tree = build_operator_tree::<DefaultNumericTypes>(text)
+            .map_err(|e| anyhow!("--function: cannot parse `{text}`: {e}"))?;
+        let mut ctx = HashMapContext::<DefaultNumericTypes>::new();
+        let unary: [Unary; 10] = [
+            ("exp", f64::exp),
+            ("ln", f64::ln),
+            ("sqrt", f64::sqrt),
+            ("sin", f64::sin),
+            ("cos", f64::cos),
+            ("tan", f64::tan),
+            ("abs", f64::abs),
+            ("tanh", f64::tanh),
+            ("atan", f64::atan),
+            ("cosh", f64::cosh),
+        ];
+        for (name, f) in unary {
+            ctx.set_function(
+                name.into(),
+                Function::new(move |v: &Value<DefaultNumericTypes>| {
+                    Ok(Value::Float(f(v.as_number()?)))
+                }),
+            )
+            .map_err(|e| anyhow!("--function: {e}"))?;
+        }
+        ctx.set_value("pi".into(), Value::Float(std::f64::consts::PI))
+            .map_err(|e| anyhow!("--function: {e}"))?;
+        ctx.set_value("e".into(), Value::Float(std::f64::consts::E))
+            .map_err(|e| anyhow!("--function: {e}"))?;
+        let expr = Self {
+            tree,
+            ctx: RefCell::new(ctx),
+        };
+        let v = expr
+            .try_eval(0.5)
+            .map_err(|e| anyhow!("--function: cannot evaluate `{text}` at x = 0.5: {e}"))?;
+        if !v.is_finite() {
+            bail!("--function: `{text}` is {v} at x = 0.5");
+        }
+        Ok(expr)
+    }
+
+    fn try_eval(&self, x: f64) -> std::result::Result<f64, String> {
+        let mut ctx = self.ctx.borrow_mut();
+        ctx.set_value("x".into(), Value::Float(x))
+            .map_err(|e| e.to_string())?;
+        self.tree
+            .eval_number_with_context(&*ctx)
+            .map_err(|e| e.to_string())
+    }
+
+    /// f(x); NaN when evaluation fails (the operator then reports a non-finite value).
+    pub fn eval(&self, x: f64) -> f64 {
+        self.try_eval(x).unwrap_or(f64::NAN)
+    }
+}
+
+fn format_row(cells: &[String]) -> String {
+    cells
+        .iter()
+        .map(|c| format!("{c:>22}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 /// Runs `bks approx`.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
-    anyhow::bail!("`bks approx` is not implemented yet")
+pub fn run(args: &Args) -> Result<()> {
+    let op = args.op.build()?;
+    let xs = match (&args.x, args.grid) {
+        (Some(t), None) => parse_x(t)?,
+        (None, Some(m)) => {
+            if m < 2 {
+                bail!("--grid: {m} points; allowed: an integer >= 2");
+            }
+            (0..m).map(|i| i as f64 / (m - 1) as f64).collect()
+        }
+        _ => bail!("one of --x LIST or --grid M is required"),
+    };
+    enum Source {
+        F(Expr),
+        S(Samples),
+    }
+    let source = match (&args.function, &args.samples) {
+        (Some(text), None) => Source::F(Expr::parse(text)?),
+        (None, Some(path)) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("--samples: cannot read {}", path.display()))?;
+            Source::S(
+                Samples::from_csv_str(&text)
+                    .map_err(|e| anyhow!("--samples {}: {e}", path.display()))?,
+            )
+        }
+        _ => bail!("one of --function EXPR or --samples CSV is required"),
+    };
+    let prepared: Prepared = match &source {
+        Source::F(e) => op.prepare(&Func(|t| e.eval(t))),
+        Source::S(s) => op.prepare(s),
+    }
+    .map_err(flag_error)?;
+    let mut values = Vec::with_capacity(xs.len());
+    for &x in &xs {
+        values.push(prepared.eval(x).map_err(|e| anyhow!("--x: {e}"))?);
+    }
+    let (label, reference): (&str, Vec<f64>) = match &source {
+        Source::F(e) => ("exact", xs.iter().map(|&x| e.eval(x)).collect()),
+        Source::S(s) => (
+            "interpolant",
+            xs.iter()
+                .map(|&x| s.value(x))
+                .collect::<std::result::Result<_, _>>()
+                .map_err(flag_error)?,
+        ),
+    };
+    let max_err = values
+        .iter()
+        .zip(&reference)
+        .map(|(v, r)| (v - r).abs())
+        .fold(0.0_f64, f64::max);
+    let spec = op.spec();
+    if args.json {
+        let mut obj = json!({
+            "operator": spec.name(),
+            "n": spec.n(),
+            "params": params_json(spec),
+            "degree": op.degree(),
+            "positive": op.is_positive(),
+            "x": xs,
+            "value": values,
+        });
+        let m = obj.as_object_mut().expect("object");
+        match source {
+            Source::F(_) => {
+                m.insert("exact".into(), json!(reference));
+                m.insert("max_abs_error".into(), json!(max_err));
+            }
+            Source::S(_) => {
+                m.insert("exact".into(), Json::Null);
+                m.insert("max_abs_error".into(), Json::Null);
+                m.insert("interpolant".into(), json!(reference));
+                m.insert("max_abs_error_vs_interpolant".into(), json!(max_err));
+            }
+        }
+        print_json(&obj)
+    } else {
+        println!("{} n = {} {}", spec.name(), spec.n(), params_json(spec));
+        println!(
+            "{}",
+            format_row(&["x".into(), "value".into(), label.into(), "abs error".into()])
+        );
+        for ((x, v), r) in xs.iter().zip(&values).zip(&reference) {
+            println!(
+                "{}",
+                format_row(&[
+                    format!("{x}"),
+                    format!("{v:.15e}"),
+                    format!("{r:.15e}"),
+                    format!("{:.3e}", (v - r).abs())
+                ])
+            );
+        }
+        println!("max abs error vs {label}: {max_err:.3e}");
+        Ok(())
+    }
 }

@@ -15,7 +15,7 @@ const LAMBDAS: [f64; 6] = [1e-12, 1e-6, 729.0 / 3410.0, 10.0, 1e4, 1e12];
 fn s_from_lambda(c: &mut Criterion) {
     let mut g = c.benchmark_group("s_from_lambda");
     for &l in &LAMBDAS {
-        g.bench_with_input(BenchmarkId::new("stable_newton", l), &l, |b, &l| {
+        g.bench_with_input(BenchmarkId::new("stable_halley", l), &l, |b, &l| {
             b.iter(|| s_from_tracking_index(black_box(l)))
         });
         if l <= PAPER_FORMULA_MAX_LAMBDA {

@@ -284,10 +284,43 @@ proptest! {
                 opt.max_abs_error <= e_max + solver_tol(e_max),
                 "max: optimum {} > paper {}", opt.max_abs_error, e_max
             ),
+            // The QP's gap bounds the mean *square*: rms* ≤ √(rms² + gap) ≤ rms + √gap.
             Objective::LeastSquares => prop_assert!(
                 opt.rms_error <= e_rms + solver_tol(e_rms).sqrt(),
                 "rms: optimum {} > paper {}", opt.rms_error, e_rms
             ),
+        }
+    }
+}
+
+/// At x = 0 and x = 1 every shape gives L_θ f = F_0 and F_n (the first and last Bernstein
+/// coefficients are untouched by θ: SPEC §2.2 item 6, G_0 = F_0, G_n = F_n; λ-BK's degree-n+1
+/// form likewise), so no shape can beat the endpoint floor max(|F_0 − f(0)|, |F_n − f(1)|).
+#[test]
+fn optimum_respects_the_shape_independent_endpoint_floor() {
+    let g = grid(501);
+    for (f, a, b) in [
+        (f64::exp as fn(f64) -> f64, 0.0, 0.0),
+        (|x: f64| (10.0 * x).sin(), 0.5, 0.7),
+        (|x: f64| (x - 0.5).abs(), 0.0, 0.0),
+    ] {
+        for family in [
+            ShapeFamily::AlphaBk,
+            ShapeFamily::LambdaBk,
+            ShapeFamily::Bks,
+        ] {
+            for n in [6usize, 15] {
+                let pb = ShapeProblem::new(family, n).unwrap().with_stancu(a, b);
+                let opt = optimize_shape(&pb, &Func(f), &g, &SolveOptions::default()).unwrap();
+                let op = Operator::new(pb.spec(&opt.params)).unwrap();
+                let v = op.functional_values(&Func(f)).unwrap();
+                let floor = (v[0] - f(0.0)).abs().max((v[v.len() - 1] - f(1.0)).abs());
+                assert!(
+                    opt.max_abs_error >= floor * (1.0 - 1e-12),
+                    "{family:?} n={n}: optimum {} below the endpoint floor {floor}",
+                    opt.max_abs_error
+                );
+            }
         }
     }
 }

@@ -343,7 +343,10 @@ fn shape_label(
                 BksPaperLike::Zero => "zero",
             }
         ),
-        (ShapeFamily::Bks, _) => format!("BKS (optimal λ* = {})", fmt_list(theta)),
+        (ShapeFamily::Bks, _) if theta.len() <= 7 => {
+            format!("BKS (optimal λ* = {})", fmt_list(theta))
+        }
+        (ShapeFamily::Bks, _) => "BKS (optimal λ*, see params)".into(),
         (_, Variant::Optimal) => format!("{name} (optimal {sym}* = {:.6})", theta[0]),
         _ => format!("{name} ({sym} = {})", theta[0]),
     }

@@ -214,11 +214,18 @@ fn smallest_json(t: &Table1, cfg: &Table1Config) -> Json {
 fn fmt_params(r: &Table1Row) -> String {
     r.params
         .iter()
-        .filter(|p| !matches!(p.value, ParamValue::List(_)))
+        .filter(|p| !matches!(&p.value, ParamValue::List(l) if l.len() > 8))
         .filter(|p| !(p.name.starts_with("stancu") && p.value == ParamValue::Scalar(0.0)))
         .map(|p| match &p.value {
             ParamValue::Scalar(v) => format!("{}={v:.6}", p.name),
-            ParamValue::List(_) => String::new(),
+            ParamValue::List(l) => format!(
+                "{}=({})",
+                p.name,
+                l.iter()
+                    .map(|v| format!("{v:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ),
         })
         .collect::<Vec<_>>()
         .join(" ")

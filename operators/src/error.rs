@@ -125,7 +125,7 @@ pub enum Error {
     /// One BKS shape parameter is outside the positivity box of SPEC §2.2 item 6.
     #[error(
         "{name}[{index}] = {value} is outside its positivity box {allowed} \
-         (nonpositive shapes need the explicit ShapePolicy::AllowNonpositive opt-in)"
+         (nonpositive shapes need the explicit opt-in: ShapePolicy::AllowNonpositive, CLI --allow-nonpositive)"
     )]
     ShapeOutsideBox {
         /// Parameter name (`lambdas`).

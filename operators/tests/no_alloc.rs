@@ -1,0 +1,60 @@
+//! DESIGN §4: zero allocations per operator evaluation (counting global allocator).
+#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`
+
+use bks_operators::{Operator, OperatorSpec, SampleWeights};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+#[test]
+fn evaluation_paths_do_not_allocate() {
+    let specs = [
+        OperatorSpec::bks_paper(),
+        OperatorSpec::Bk { n: 5000 },
+        OperatorSpec::QBk { n: 30, q: 0.7 },
+        OperatorSpec::Stancu {
+            n: 10,
+            schurer_p: 2,
+            polya: 0.1,
+            node_beta: 0.0,
+            node_gamma: 0.0,
+        },
+    ];
+    for spec in specs {
+        let op = Operator::new(spec).unwrap();
+        let p = op.prepare_fn(f64::exp).unwrap();
+        let mut ev = op.basis_evaluator();
+        let mut phi = vec![0.0; op.len()];
+        let sw = SampleWeights::new(&op, 64);
+        let mut sw = sw.ok();
+        let mut w = vec![0.0; 64];
+        let before = ALLOCS.load(Ordering::SeqCst);
+        let mut s = 0.0;
+        for i in 0..=50 {
+            let x = i as f64 / 50.0;
+            s += p.eval(x).unwrap();
+            ev.values_into(x, &mut phi).unwrap();
+            if let Some(sw) = sw.as_mut() {
+                sw.weights_into(x, &mut w).unwrap();
+            }
+        }
+        let after = ALLOCS.load(Ordering::SeqCst);
+        assert!(s.is_finite());
+        assert_eq!(after, before, "{} allocated", op.spec().name());
+    }
+}

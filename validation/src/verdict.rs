@@ -24,8 +24,10 @@
 //! * **holds only when …** otherwise, naming the subset where it is better: the smallest cover
 //!   of the winning comparisons by conditions `factor = value` (or conjunctions of two such)
 //!   that contain no losing or tied comparison, e.g. `case ∈ {1, 3}` or
-//!   `estimator = bks-smooth and noise = off`; if no short cover exists, the winning labels are
-//!   listed one by one;
+//!   `estimator = bks-smooth and noise = off` — or, when shorter, by what it excludes:
+//!   `not (quantity = disturbance and interval = start-up)` (conjunctions of up to three
+//!   factors, at most four terms); if no such cover exists, the winning labels are listed one
+//!   by one;
 //! * **not measured (…)** when there is no comparison at all (a component is missing).
 //!
 //! Verdicts are never hard-coded: they are computed here from the numbers.
@@ -288,8 +290,8 @@ pub fn verdict_from(comparisons: &[Comparison], missing: &str) -> Verdict {
     Verdict::HoldsOnlyWhen(describe_subset(comparisons, &win))
 }
 
-fn describe_subset(cs: &[Comparison], win: &[bool]) -> String {
-    // Candidate terms: single factor values and pairs of them, as they occur.
+/// All conjunctions of 1..=3 distinct-factor terms occurring in `cs`.
+fn candidate_terms(cs: &[Comparison]) -> Vec<Term> {
     let mut singles: Vec<(String, String)> = Vec::new();
     for c in cs {
         for kv in &c.factors {
@@ -300,50 +302,91 @@ fn describe_subset(cs: &[Comparison], win: &[bool]) -> String {
     }
     let mut terms: Vec<Term> = singles.iter().map(|kv| vec![kv.clone()]).collect();
     for (i, a) in singles.iter().enumerate() {
-        for b in &singles[i + 1..] {
-            if a.0 != b.0 {
-                terms.push(vec![a.clone(), b.clone()]);
+        for (j, b) in singles.iter().enumerate().skip(i + 1) {
+            if a.0 == b.0 {
+                continue;
+            }
+            terms.push(vec![a.clone(), b.clone()]);
+            for c in &singles[j + 1..] {
+                if c.0 != a.0 && c.0 != b.0 {
+                    terms.push(vec![a.clone(), b.clone(), c.clone()]);
+                }
             }
         }
     }
-    // Pure terms: match at least one comparison and only winning ones.
-    let pure: Vec<(Term, Vec<usize>)> = terms
-        .into_iter()
+    terms
+}
+
+/// Greedy cover of the comparisons flagged in `target` by terms that match only flagged
+/// comparisons (most new matches first, then fewer factors), in order of first appearance;
+/// `None` if no complete cover with at most 4 terms exists.
+fn cover(cs: &[Comparison], target: &[bool], terms: &[Term]) -> Option<Vec<Term>> {
+    let pure: Vec<(&Term, Vec<usize>)> = terms
+        .iter()
         .filter_map(|t| {
-            let idx: Vec<usize> = (0..cs.len()).filter(|&i| matches(&cs[i], &t)).collect();
-            (!idx.is_empty() && idx.iter().all(|&i| win[i])).then_some((t, idx))
+            let idx: Vec<usize> = (0..cs.len()).filter(|&i| matches(&cs[i], t)).collect();
+            (!idx.is_empty() && idx.iter().all(|&i| target[i])).then_some((t, idx))
         })
         .collect();
-    // Greedy cover: most new winners first, then fewer factors.
     let mut covered = vec![false; cs.len()];
     let mut chosen: Vec<Term> = Vec::new();
-    while (0..cs.len()).any(|i| win[i] && !covered[i]) {
+    while (0..cs.len()).any(|i| target[i] && !covered[i]) {
         let best = pure
             .iter()
             .map(|(t, idx)| (t, idx, idx.iter().filter(|&&i| !covered[i]).count()))
             .filter(|(_, _, n)| *n > 0)
             .max_by(|a, b| a.2.cmp(&b.2).then(b.0.len().cmp(&a.0.len())));
-        match best {
-            Some((t, idx, _)) => {
-                for &i in idx {
-                    covered[i] = true;
-                }
-                chosen.push(t.clone());
-            }
-            None => break,
+        let (t, idx, _) = best?;
+        for &i in idx {
+            covered[i] = true;
+        }
+        chosen.push((*t).clone());
+        if chosen.len() > 4 {
+            return None;
         }
     }
-    // Report the terms in the order their first comparison appears.
     chosen.sort_by_key(|t| (0..cs.len()).find(|&i| matches(&cs[i], t)));
-    let complete = (0..cs.len()).all(|i| !win[i] || covered[i]);
-    if complete && chosen.len() <= 4 {
-        return render_terms(&chosen);
+    // Factors inside a term in the order the comparisons list them.
+    for t in &mut chosen {
+        t.sort_by_key(|(k, _)| {
+            cs.iter()
+                .find_map(|c| c.factors.iter().position(|(ck, _)| ck == k))
+                .unwrap_or(usize::MAX)
+        });
     }
-    let labels: Vec<String> = (0..cs.len())
-        .filter(|&i| win[i])
-        .map(|i| format!("({})", cs[i].label()))
-        .collect();
-    labels.join(" or ")
+    Some(chosen)
+}
+
+fn describe_subset(cs: &[Comparison], win: &[bool]) -> String {
+    let terms = candidate_terms(cs);
+    let lose: Vec<bool> = win.iter().map(|w| !w).collect();
+    match (cover(cs, win, &terms), cover(cs, &lose, &terms)) {
+        (Some(w), Some(l)) if l.len() < w.len() => render_negated(&l),
+        (Some(w), _) => render_terms(&w),
+        (None, Some(l)) => render_negated(&l),
+        (None, None) => (0..cs.len())
+            .filter(|&i| win[i])
+            .map(|i| format!("({})", cs[i].label()))
+            .collect::<Vec<_>>()
+            .join(" or "),
+    }
+}
+
+/// `not (a = 1 and b = 2), and not (c = 3)`: the subset described by what it excludes.
+fn render_negated(terms: &[Term]) -> String {
+    terms
+        .iter()
+        .map(|t| {
+            format!(
+                "not ({})",
+                t.iter()
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect::<Vec<_>>()
+                    .join(" and ")
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", and ")
 }
 
 fn render_terms(terms: &[Term]) -> String {
@@ -538,6 +581,26 @@ mod tests {
         assert_eq!(
             verdict_from(&cs, "x"),
             Verdict::HoldsOnlyWhen("estimator = smooth and noise = off".into())
+        );
+    }
+
+    #[test]
+    fn mostly_winning_subset_is_described_by_its_exception() {
+        let rule = DecisionRule::DETERMINISTIC;
+        let mut cs = Vec::new();
+        for q in ["position", "velocity", "disturbance"] {
+            for i in ["start-up", "window", "whole"] {
+                let lose = q == "disturbance" && i == "start-up";
+                let (c, b) = if lose { (2.0, 1.0) } else { (1.0, 2.0) };
+                cs.push(
+                    Comparison::new(&[("quantity", q), ("interval", i)], "m", &[c], &[b], rule)
+                        .unwrap(),
+                );
+            }
+        }
+        assert_eq!(
+            verdict_from(&cs, "x"),
+            Verdict::HoldsOnlyWhen("not (quantity = disturbance and interval = start-up)".into())
         );
     }
 

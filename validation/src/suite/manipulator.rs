@@ -486,7 +486,7 @@ fn c3(
             "per (metric, estimator, noise), paired over seeds ({source}): convergence time (first entry into 10 % of |e(0)|, max over joints 1-3), start-up RMS error on [0, {cap} s), and the settling time (last exit from max(2 % |e(0)|, 1e-4 rad)) when any run settled; bks-* vs raw; {}",
             rule.describe()
         ),
-        if ev.is_empty() { "no start-up runs".into() } else { format!("Median settling time: {}.", ev.join("; ")) },
+        if ev.is_empty() { "no start-up runs".into() } else { format!("Start-up, medians: {}.", ev.join("; ")) },
         comps,
     ));
     part.sections.push(Section {

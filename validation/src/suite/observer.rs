@@ -7,8 +7,8 @@
 //! the three methods) is < 1 − 1e-9, *unstable* if > 1 + 1e-9, *marginal* otherwise. The
 //! equivalence holds if every point with s ∈ (0,1) is stable and every other point is
 //! unstable or marginal (points within 1e-6 of s = 0 or 1 are not classified), Jury agrees everywhere, and the three
-//! methods agree to 10·√(ε·max|cᵢ|) relative to the pole size (the O(√ε) sensitivity of a
-//! double root; cᵢ the characteristic-polynomial coefficients). G_θ(1) = 1 is checked on the position transfer function (55) for
+//! methods agree to 10·(ε·max|cᵢ|)^(1/3) relative to the pole size (the O(ε^(1/3)) sensitivity
+//! of a triple root, reached at s = 1; cᵢ the characteristic-polynomial coefficients). G_θ(1) = 1 is checked on the position transfer function (55) for
 //! s ∈ [0.01, 0.99] to 1e-9, and independently by running the runtime `AbgObserver` on a
 //! constant-acceleration trajectory: the steady position error must vanish (< 1e-9 rad).
 
@@ -70,14 +70,15 @@ pub fn run(quick: bool) -> Result<Part> {
             .max(max_dist(&closed, &eig))
             .max(max_dist(&roots, &eig));
         // Relative to the pole size (poles grow without bound as s → −1 or s → ∞), against the
-        // derived tolerance of a (near-)double root: 10·√(ε·max|c_i|) (a coefficient error of ε
-        // moves a double root by O(√ε)).
+        // derived tolerance of a (near-)triple root — a cubic's worst case, reached at s = 1
+        // where all three poles meet at z = 1: 10·(ε·max|c_i|)^(1/3) (a coefficient error of ε
+        // moves a root of multiplicity m by O(ε^(1/m))).
         let (a0, b0, g0) = gains_of(s);
         let cmax = ot::characteristic_polynomial(a0, b0, g0)
             .map_err(|e| oe("characteristic_polynomial", e))?
             .iter()
             .fold(1.0_f64, |m, c| m.max(c.abs()));
-        let tol = 10.0 * (f64::EPSILON * cmax).sqrt();
+        let tol = 10.0 * (f64::EPSILON * cmax).cbrt();
         let rel = agree / radius(&closed).max(1.0);
         if rel / tol > worst_agree {
             worst_agree = rel / tol;
@@ -149,7 +150,7 @@ pub fn run(quick: bool) -> Result<Part> {
     };
     let evidence = format!(
         "{n} values of s in [-0.9, 2.5]: {} mismatch(es) between 's in (0,1)' and 'spectral radius < 1'{}; Jury disagreed {jury_disagree} time(s); \
-         the three pole computations agree within {:.2} of the derived tolerance 10 sqrt(eps max|c_i|) (worst: relative difference {:.1e} at s = {:.4}). max |G_theta(1) - 1| = {worst_dc:.1e} over s in [0.01, 0.99] \
+         the three pole computations agree within {:.2} of the derived tolerance 10 (eps max|c_i|)^(1/3) (worst: relative difference {:.1e} at s = {:.4}). max |G_theta(1) - 1| = {worst_dc:.1e} over s in [0.01, 0.99] \
          (the paper's printed (54)/(55) gives G_theta(1) = {printed_dc:.6} at s = 0.55); runtime observer steady position error under constant acceleration <= {worst_steady:.1e} rad.",
         mismatches.len(),
         mismatches.first().map(|(s, r)| format!(" (first: s = {s:.4}, radius {r:.6})")).unwrap_or_default(),
@@ -161,7 +162,7 @@ pub fn run(quick: bool) -> Result<Part> {
     part.claims.push(ClaimResult::with_verdict(
         "C6",
         claim_text("C6"),
-        "stable := max spectral radius over three pole computations < 1 - 1e-9; equivalence must hold at every grid point (points within 1e-6 of s = 0, 1 not classified), Jury must agree, methods agree to 10 sqrt(eps max|c_i|) relative; |G_theta(1) - 1| <= 1e-9 and runtime steady error <= 1e-9 rad",
+        "stable := max spectral radius over three pole computations < 1 - 1e-9; equivalence must hold at every grid point (points within 1e-6 of s = 0, 1 not classified), Jury must agree, methods agree to 10 (eps max|c_i|)^(1/3) relative; |G_theta(1) - 1| <= 1e-9 and runtime steady error <= 1e-9 rad",
         evidence,
         verdict,
         Vec::new(),

@@ -372,18 +372,20 @@ fn exchange_lp(
         let t = x[p];
         let u: Vec<f64> = (0..p).map(|i| x[i].clamp(lower[i], upper[i])).collect();
         let slack = 10.0 * options.tolerance * (1.0 + t.abs());
-        let mut viol: Vec<(f64, usize)> = (0..m)
-            .filter(|&g| !in_set[g])
-            .filter_map(|g| {
-                let r: f64 = a[g] + cols.iter().zip(&u).map(|(c, ui)| c[g] * ui).sum::<f64>();
-                (r.abs() > t + slack).then_some((r.abs(), g))
-            })
+        let r: Vec<f64> = (0..m)
+            .map(|g| (a[g] + cols.iter().zip(&u).map(|(c, ui)| c[g] * ui).sum::<f64>()).abs())
+            .collect();
+        // Violators that are local maxima of |r| first (one per error peak), then the rest.
+        let peak = |g: usize| (g == 0 || r[g] >= r[g - 1]) && (g + 1 == m || r[g] >= r[g + 1]);
+        let mut viol: Vec<(bool, f64, usize)> = (0..m)
+            .filter(|&g| !in_set[g] && r[g] > t + slack)
+            .map(|g| (peak(g), r[g], g))
             .collect();
         if viol.is_empty() {
             return Ok((x, obj, worst, iterations));
         }
-        viol.sort_by(|x, y| y.0.total_cmp(&x.0));
-        for &(_, g) in viol.iter().take(4 * (p + 1)) {
+        viol.sort_by(|x, y| y.0.cmp(&x.0).then(y.1.total_cmp(&x.1)));
+        for &(_, _, g) in viol.iter().take(4 * (p + 1)) {
             in_set[g] = true;
             active.push(g);
         }

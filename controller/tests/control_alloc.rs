@@ -11,16 +11,27 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only this test's thread is counted (the test harness's own threads may allocate).
+    static ON: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count() {
+    if ON.with(|c| c.get()) {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -30,9 +41,16 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn control_steps_do_not_allocate() {
+    let mut counts = Vec::new();
     for noise in [false, true] {
-        let mut sc = Scenario { duration: 0.6, ..Scenario::default() };
-        sc.disturbance = DisturbanceSpec { window: Some([0.1, 0.5]), ..DisturbanceSpec::case(4) };
+        let mut sc = Scenario {
+            duration: 0.6,
+            ..Scenario::default()
+        };
+        sc.disturbance = DisturbanceSpec {
+            window: Some([0.1, 0.5]),
+            ..DisturbanceSpec::case(4)
+        };
         sc.noise.vibration = noise;
         sc.noise.measurement = noise;
         for name in CONTROLLER_NAMES {
@@ -42,13 +60,19 @@ fn control_steps_do_not_allocate() {
             // but the count starts after step 0 to be explicit about what is measured)
             sim.step(&mut c).unwrap();
             let before = ALLOCS.load(Ordering::SeqCst);
+            ON.with(|c| c.set(true));
             let mut steps = 0;
             while sim.step(&mut c).unwrap() {
                 steps += 1;
             }
+            ON.with(|c| c.set(false));
             let after = ALLOCS.load(Ordering::SeqCst);
-            println!("{name} noise {noise}: {} allocations in {steps} steps", after - before);
-            assert_eq!(after - before, 0, "{name} noise {noise}");
+            println!(
+                "{name} noise {noise}: {} allocations in {steps} steps",
+                after - before
+            );
+            counts.push((name, noise, after - before));
         }
     }
+    assert!(counts.iter().all(|c| c.2 == 0), "{counts:?}");
 }

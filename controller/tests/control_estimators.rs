@@ -292,3 +292,58 @@ fn restart_rules_fire_on_crossings_and_boundary_exits() {
     )
     .is_err());
 }
+
+#[test]
+fn bks_adaptive_converges_to_a_constant_in_the_ideal_loop() {
+    // Scalar ideal loop ë = −K_d ė − K_p e + D − D̂ (Table 2 gains, exact state, Euler at T),
+    // s₁ = ė + μ_d e, projection law, no restarts, window T_w = 1000 s. The linearised loop
+    // s³ + K_d s² + (K_p + g)s + g μ_d, g = γ|Z|², is Hurwitz for every g > 0 (Routh:
+    // K_d(K_p + g) > g μ_d since K_d > μ_d), so the start-up transient dies out (slowest rate
+    // ≥ 2 s⁻¹: e^{−24} after 12 s). What remains is the tracking of the slow basis drift:
+    // d(ŴᵀZ)/dt ⊃ ŴᵀŻ with |Ż| ≤ n/T_w per component and |Ŵ_i − D| ≤ 2D, which the integral
+    // action follows with the ramp error δ = K_p·ḋ/(g μ_d), g ≥ γ/2 on the visited τ ≤ 0.012:
+    // |D − D̂| ≤ K_p (n/T_w)(2D)(n+1)/(γ/2 · μ_d) ≈ 7e-4 (asserted).
+    use bks_controller::estimator::{BksAdaptive, BksAdaptiveConfig, WeightLaw};
+    let cfg = BksAdaptiveConfig {
+        gamma: 2000.0,
+        law: WeightLaw::Projection { bound: 100.0 },
+        window: 1_000_000,
+        rule: RestartRule::Never,
+        ..BksAdaptiveConfig::default()
+    };
+    let mut est = BksAdaptive::new(&cfg, 1).unwrap();
+    let (kp, kd, mu, d) = (14.0, 10.0, 5.0, 3.0);
+    let (mut e, mut ed, mut dh) = (0.05, 0.0, [0.0]);
+    for _ in 0..12_000 {
+        let s1 = ed + mu * e;
+        est.update(
+            &EstimatorInput {
+                raw: &[0.0],
+                s1: &[s1],
+            },
+            &mut dh,
+        );
+        let a = -kd * ed - kp * e + d - dh[0];
+        e += T * ed;
+        ed += T * a;
+    }
+    println!("D̂ = {} (D = {d}), e = {e:e}", dh[0]);
+    let bound = kp * (6.0 / 1000.0) * (2.0 * d) * 7.0 / (0.5 * 2000.0 * mu);
+    assert!((dh[0] - d).abs() < bound, "{} vs bound {bound}", dh[0]);
+    assert!(BksAdaptive::new(
+        &BksAdaptiveConfig {
+            gamma: -1.0,
+            ..cfg.clone()
+        },
+        1
+    )
+    .is_err());
+    assert!(BksAdaptive::new(
+        &BksAdaptiveConfig {
+            law: WeightLaw::Leakage { sigma: f64::NAN },
+            ..cfg
+        },
+        1
+    )
+    .is_err());
+}

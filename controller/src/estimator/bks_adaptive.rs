@@ -30,7 +30,8 @@
 //! the observer's estimates ρ + μ_d ê (27), the only information available from position.
 //!
 //! # Discretisation and windows
-//! Explicit Euler at the control period T: Ŵ ← Ŵ + T·(law), then D̂(k) = Ŵᵀ Z(τ_k). The window
+//! Explicit Euler at the control period T: Ŵ ← Ŵ + T·(law), then D̂(k) = Ŵᵀ Z(τ_k); Z(τ) on the
+//! window's grid τ_c = c/T_w is tabulated at construction (`BasisEvaluator`), a step only reads it. The window
 //! restarts by the [`super::window::RestartRule`] or when τ reaches 1 (window length T_w =
 //! `window` samples). At a restart Ŵ ← D̂·1: since Z is a partition of unity, D̂ is continuous
 //! across the restart and the new window starts from a constant.
@@ -97,8 +98,8 @@ pub struct BksAdaptive {
     law: WeightLaw,
     window: usize,
     dt: f64,
-    basis: BasisEvaluator,
-    z: Vec<f64>,
+    /// Z(τ_c), τ_c = c/window, c = 0..window−1, tabulated at construction (row-major).
+    ztab: Vec<f64>,
     w: Vec<f64>,
     count: [usize; MAX_DOF],
     d: [f64; MAX_DOF],
@@ -111,7 +112,7 @@ impl BksAdaptive {
     ///
     /// # Errors
     /// [`ControlError::Operator`]; [`ControlError::Parameter`] for γ, σ, bound, dt not finite > 0,
-    /// window < 2, φ invalid.
+    /// window ∉ 2..=10⁶, φ invalid.
     pub fn new(cfg: &BksAdaptiveConfig, n: usize) -> Result<Self, ControlError> {
         if n == 0 || n > MAX_DOF {
             return Err(ControlError::Parameter {
@@ -138,8 +139,12 @@ impl BksAdaptive {
                 allowed: ">= 2 samples",
             });
         }
-        let basis = op.basis_evaluator();
+        let mut basis: BasisEvaluator = op.basis_evaluator();
         let nb = basis.len();
+        let mut ztab = vec![0.0; cfg.window * nb];
+        for (c, row) in ztab.chunks_mut(nb).enumerate() {
+            basis.values_into(c as f64 / cfg.window as f64, row)?;
+        }
         Ok(Self {
             n,
             nb,
@@ -147,8 +152,7 @@ impl BksAdaptive {
             law: cfg.law,
             window: cfg.window,
             dt,
-            basis,
-            z: vec![0.0; nb],
+            ztab,
             w: vec![0.0; n * nb],
             count: [0; MAX_DOF],
             d: [0.0; MAX_DOF],
@@ -186,21 +190,18 @@ impl DisturbanceEstimator for BksAdaptive {
                 wj.iter_mut().for_each(|v| *v = self.d[j]);
                 self.count[j] = 0;
             }
-            let tau = self.count[j] as f64 / self.window as f64;
-            // τ ∈ [0, 1) by construction, so values_into cannot fail; keep Z on error-free path.
-            if self.basis.values_into(tau, &mut self.z).is_err() {
-                self.z.iter_mut().for_each(|v| *v = 0.0);
-            }
+            let c = self.count[j];
+            let z = &self.ztab[c * nb..(c + 1) * nb];
             let s = input.s1[j];
             let g = self.dt * self.gamma;
             match self.law {
                 WeightLaw::Leakage { sigma } => {
-                    for (w, z) in wj.iter_mut().zip(&self.z) {
+                    for (w, z) in wj.iter_mut().zip(z) {
                         *w += g * (z * s - sigma * *w);
                     }
                 }
                 WeightLaw::Projection { bound } => {
-                    for (w, z) in wj.iter_mut().zip(&self.z) {
+                    for (w, z) in wj.iter_mut().zip(z) {
                         let step = g * z * s;
                         let next = *w + step;
                         if next.abs() <= bound {
@@ -212,7 +213,7 @@ impl DisturbanceEstimator for BksAdaptive {
                     }
                 }
             }
-            let est: f64 = wj.iter().zip(&self.z).map(|(w, z)| w * z).sum();
+            let est: f64 = wj.iter().zip(z).map(|(w, z)| w * z).sum();
             self.d[j] = est;
             d_hat[j] = est;
             self.count[j] += 1;

@@ -58,13 +58,29 @@ fn zero_allocations_per_step_and_per_kernel_call() {
     assert_eq!(n, 0);
 
     // simulator steps: RK4 with case 4 + vibration + measurement noise, and Dormand–Prince
-    for integrator in [IntegratorSpec::Rk4, IntegratorSpec::DormandPrince { rtol: 1e-8, atol: 1e-10 }] {
+    for integrator in [
+        IntegratorSpec::Rk4,
+        IntegratorSpec::DormandPrince {
+            rtol: 1e-8,
+            atol: 1e-10,
+        },
+    ] {
         let s = Scenario {
             duration: 6.0,
             integrator: integrator.clone(),
-            friction: Friction { viscous: true, coulomb: false },
-            disturbance: DisturbanceSpec { window: Some([0.1, 0.5]), ..DisturbanceSpec::case(4) },
-            noise: NoiseSpec { vibration: true, measurement: true, ..Default::default() },
+            friction: Friction {
+                viscous: true,
+                coulomb: false,
+            },
+            disturbance: DisturbanceSpec {
+                window: Some([0.1, 0.5]),
+                ..DisturbanceSpec::case(4)
+            },
+            noise: NoiseSpec {
+                vibration: true,
+                measurement: true,
+                ..Default::default()
+            },
             ..Scenario::default()
         };
         let mut sim = s.build().unwrap();

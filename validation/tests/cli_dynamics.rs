@@ -67,9 +67,9 @@ fn puma560_inverse_dynamics_matches_spec_golden_values() {
     }
     let m = v["mass_matrix"].as_array().unwrap();
     assert_eq!(m.len(), 6);
-    for i in 0..6 {
-        for j in 0..6 {
-            assert_eq!(m[i][j], m[j][i], "symmetric");
+    for (i, row) in m.iter().enumerate() {
+        for (j, x) in row.as_array().unwrap().iter().enumerate() {
+            assert_eq!(*x, m[j][i], "symmetric");
         }
     }
     assert_eq!(v["mode"], "inverse");

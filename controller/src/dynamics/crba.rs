@@ -17,8 +17,10 @@ fn kinematics(model: &Model, data: &mut Data) {
     let mut rc = Matrix3::<f64>::identity();
     let mut p = Vector3::<f64>::zeros();
     for (i, l) in model.k().iter().enumerate() {
-        data.axis[i] = rc.column(2).into_owned();
+        let z: Vector3<f64> = rc.column(2).into_owned();
+        data.axis[i] = z;
         data.origin[i] = p;
+        data.lin[i] = p.cross(&z);
         let r = data.rot[i];
         let (ct, st) = (r[(0, 0)], r[(1, 0)]);
         p += rc * dh_origin(st, ct, l.a, l.d);
@@ -74,7 +76,8 @@ pub(crate) fn crba_from_rotations(model: &Model, data: &mut Data) {
         let f = z.cross(&(hc - p * mc));
         let no = jc * z - hc.cross(&z.cross(&p));
         for k in 0..=i {
-            let v = data.axis[k].dot(&(no - data.origin[k].cross(&f)));
+            // z_k·(n_O − p_k × f) = z_k·n_O + f·(p_k × z_k); p_k × z_k is cached in data.lin
+            let v = data.axis[k].dot(&no) + f.dot(&data.lin[k]);
             data.mm[k][i] = v;
             data.mm[i][k] = v;
         }

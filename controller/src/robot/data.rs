@@ -17,6 +17,8 @@ pub struct Data {
     // CRBA
     pub(crate) axis: [Vector3<f64>; MAX_DOF],
     pub(crate) origin: [Vector3<f64>; MAX_DOF],
+    /// p_{i} × z_{i} (linear part of joint i's motion subspace at the base origin).
+    pub(crate) lin: [Vector3<f64>; MAX_DOF],
     pub(crate) h: [Vector3<f64>; MAX_DOF],
     pub(crate) jo: [Matrix3<f64>; MAX_DOF],
     pub(crate) mass: [f64; MAX_DOF],
@@ -35,6 +37,7 @@ impl Data {
             nm: [z3; MAX_DOF],
             axis: [z3; MAX_DOF],
             origin: [z3; MAX_DOF],
+            lin: [z3; MAX_DOF],
             h: [z3; MAX_DOF],
             jo: [Matrix3::zeros(); MAX_DOF],
             mass: [0.0; MAX_DOF],

@@ -70,9 +70,29 @@ fn every_controller_runs_every_case_without_divergence() {
                 );
                 assert!(max.is_finite(), "{name}");
                 if name != "pd" {
-                    assert!(max < 1.0, "case {case} {name} noise {noise}: max|e| = {max}");
+                    assert!(
+                        max < 1.0,
+                        "case {case} {name} noise {noise}: max|e| = {max}"
+                    );
                 }
             }
         }
     }
+}
+
+#[test]
+fn run_named_matches_a_manual_run() {
+    let sc = Scenario {
+        duration: 0.3,
+        ..scenario(2, false)
+    };
+    let rec = bks_controller::control::run_named(&sc, "bks-smooth").unwrap();
+    let mut sim = sc.build().unwrap();
+    let mut c = build_controller("bks-smooth", sim.plant().nominal(), sc.control_dt).unwrap();
+    sim.run(&mut c).unwrap();
+    assert_eq!(&rec, sim.recording());
+    assert!(matches!(
+        bks_controller::control::run_named(&sc, "pid"),
+        Err(bks_controller::ControlError::UnknownController { .. })
+    ));
 }

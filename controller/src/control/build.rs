@@ -7,6 +7,7 @@ use super::tdo_smc::{TdoSmc, TdoSmcConfig};
 use crate::controller::{ControlInput, Controller};
 use crate::estimator::{BksAdaptiveConfig, BksSmoothConfig, EstimatorSpec};
 use crate::robot::Model;
+use crate::sim::{Recording, Scenario};
 use crate::Error;
 
 /// The `--controller` names, in DESIGN §3 order.
@@ -86,6 +87,20 @@ pub fn build_controller(
             dt,
         )?)),
     })
+}
+
+/// Builds `scenario`, runs the controller `name` (defaults of [`build_controller`]) to the end
+/// and returns the [`Recording`] (q, q̇, q_meas, q_d, q̇_d, q̈_d, τ, τ_d, u, D, D̂ at every
+/// recorded control step).
+///
+/// # Errors
+/// Scenario validation, [`ControlError::UnknownController`], construction errors, and the
+/// simulator's runtime errors (e.g. `Error::Diverged`) as [`ControlError::Model`].
+pub fn run_named(scenario: &Scenario, name: &str) -> Result<Recording, ControlError> {
+    let mut sim = scenario.build()?;
+    let mut ctl = build_controller(name, sim.plant().nominal(), scenario.control_dt)?;
+    sim.run(&mut ctl)?;
+    Ok(sim.into_recording())
 }
 
 impl Controller for AnyController {

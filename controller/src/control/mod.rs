@@ -14,7 +14,7 @@ pub mod ndob;
 pub mod paper;
 pub mod tdo_smc;
 
-pub use build::{build_controller, paper_config, AnyController, CONTROLLER_NAMES};
+pub use build::{build_controller, paper_config, run_named, AnyController, CONTROLLER_NAMES};
 pub use error::ControlError;
 pub use ndob::{Ndob, NdobConfig};
 pub use paper::{DhatSource, PaperConfig, PaperController, PaperGains};

@@ -1,5 +1,5 @@
 //! Controllers (SPEC §4): the paper's controller (26)–(28) with the observer (27) and a
-//! pluggable D̂ ([`PaperController`]), the baselines [`TdoSmc`] (stand-in for [14]) and
+//! pluggable D̂ ([`PaperController`]), the baselines [`TdoSmc`] (stand-in for \[14\]) and
 //! [`Ndob`] (Chen 2000), and construction by CLI name ([`build_controller`]).
 //!
 //! All controllers implement [`crate::Controller`], run on the position measurement only

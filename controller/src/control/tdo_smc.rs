@@ -1,4 +1,4 @@
-//! Baseline **stand-in** for [14] (Razmjooei et al. 2022): a time-varying-gain disturbance
+//! Baseline **stand-in** for \[14\] (Razmjooei et al. 2022): a time-varying-gain disturbance
 //! observer with a finite-time sliding-mode law. The original's equations are not available to
 //! this project; this is a design in its spirit, labelled as a stand-in.
 //!

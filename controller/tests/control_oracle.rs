@@ -8,15 +8,28 @@ use bks_controller::sim::Signal;
 use bks_controller::{build_controller, Friction, Scenario};
 
 fn max_error(name: &str, dt: f64) -> f64 {
-    let mut sc = Scenario { duration: 2.0, control_dt: dt, plant_dt: dt / 2.0, friction: Friction::OFF, ..Scenario::default() };
+    let mut sc = Scenario {
+        duration: 2.0,
+        control_dt: dt,
+        plant_dt: dt / 2.0,
+        friction: Friction::OFF,
+        ..Scenario::default()
+    };
     sc.initial_offset = Some(vec![0.0; 6]);
-    sc.disturbance = DisturbanceSpec { window: Some([0.5, 1.5]), ..DisturbanceSpec::case(2) };
+    sc.disturbance = DisturbanceSpec {
+        window: Some([0.5, 1.5]),
+        ..DisturbanceSpec::case(2)
+    };
     let mut sim = sc.build().unwrap();
     let mut c = build_controller(name, sim.plant().nominal(), dt).unwrap();
     sim.run(&mut c).unwrap();
     let rec = sim.recording();
     (0..6)
-        .flat_map(|j| rec.joint(Signal::Q, j).zip(rec.joint(Signal::QDesired, j)).map(|(a, b)| (a - b).abs()))
+        .flat_map(|j| {
+            rec.joint(Signal::Q, j)
+                .zip(rec.joint(Signal::QDesired, j))
+                .map(|(a, b)| (a - b).abs())
+        })
         .fold(0.0, f64::max)
 }
 

@@ -23,6 +23,8 @@ pub struct Series {
     pub y: Vec<f64>,
     /// Draw dashed.
     pub dashed: bool,
+    /// Explicit stroke colour (CSS colour); `None` takes the palette colour of its position.
+    pub colour: Option<String>,
 }
 
 impl Series {
@@ -33,7 +35,14 @@ impl Series {
             x,
             y,
             dashed: false,
+            colour: None,
         }
+    }
+
+    /// The same series with an explicit colour (e.g. one colour per controller across panels).
+    pub fn colour(mut self, colour: &str) -> Self {
+        self.colour = Some(colour.to_string());
+        self
     }
 
     /// The same series, dashed.
@@ -330,7 +339,7 @@ impl LineChart {
                 r##"<rect x="{lx:.2}" y="{ly:.2}" width="{lw:.2}" height="{lh:.2}" fill="white" fill-opacity="0.85" stroke="#aaa"/>"##
             );
             for (i, s) in self.series.iter().enumerate() {
-                let colour = PALETTE[i % PALETTE.len()];
+                let colour = esc(s.colour.as_deref().unwrap_or(PALETTE[i % PALETTE.len()]));
                 let dash = if s.dashed {
                     r#" stroke-dasharray="5,3""#
                 } else {
@@ -446,20 +455,33 @@ fn sanitize_id(s: &str) -> String {
         .collect()
 }
 
-/// "Nice" ticks covering [lo, hi]: a step of 1, 2 or 5 × 10^k giving about `target` intervals;
-/// returns the ticks inside [lo, hi] and the step.
+/// "Nice" ticks covering [lo, hi]: a step of 1, 2 or 5 × 10^k giving about `target` intervals
+/// and at least two ticks; returns the ticks inside [lo, hi] and the step.
 pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
     let span = hi - lo;
     if !(span.is_finite() && span > 0.0) {
         return (vec![lo], 1.0);
     }
-    let raw = span / target.max(1) as f64;
+    // Among 1-2-5 steps around span/target, the one whose tick count is closest to
+    // target + 1 with at least two ticks inside (ties: the larger step).
+    let target = target.max(1);
+    let raw = span / target as f64;
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .iter()
-        .map(|m| m * mag)
-        .find(|s| *s >= raw * (1.0 - 1e-12))
-        .unwrap_or(10.0 * mag);
+    let count = |step: f64| ((hi / step).floor() - (lo / step).ceil() + 1.0).max(0.0);
+    let mut step = mag;
+    let mut best = f64::INFINITY;
+    for m in [0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0] {
+        let st = m * mag;
+        let c = count(st);
+        if c < 2.0 {
+            continue;
+        }
+        let score = (c - (target + 1) as f64).abs();
+        if score <= best {
+            best = score;
+            step = st;
+        }
+    }
     let first = (lo / step).ceil();
     let last = (hi / step).floor();
     let ticks = (0..=((last - first) as i64).clamp(0, 1000))
@@ -560,6 +582,9 @@ mod tests {
         assert_eq!(t.len(), 6);
         assert!(t.iter().all(|v| (-0.013..=0.047).contains(v)));
         assert!(t.contains(&0.0));
+        // A span just under two "raw" steps still gets at least two ticks.
+        let (t, _) = nice_ticks(-0.004, 0.0043, 4);
+        assert!(t.len() >= 3, "{t:?}");
     }
 
     #[test]

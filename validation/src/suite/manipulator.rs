@@ -27,6 +27,19 @@ pub const TDO_SMC: &str = "tdo-smc";
 /// Nonlinear disturbance observer (Chen 2000).
 pub const NDOB: &str = "ndob";
 
+/// The colour of a controller in every figure.
+pub fn colour_of(controller: &str) -> &'static str {
+    match controller {
+        PD => "#56B4E9",
+        RAW => "#D55E00",
+        BKS_SMOOTH => "#0072B2",
+        BKS_ADAPTIVE => "#009E73",
+        TDO_SMC => "#CC79A7",
+        NDOB => "#E69F00",
+        _ => "#000000",
+    }
+}
+
 /// The estimators "with BKS".
 pub const WITH_BKS: [&str; 2] = [BKS_SMOOTH, BKS_ADAPTIVE];
 
@@ -590,7 +603,7 @@ fn c8(sim: &dyn ClosedLoop, plan: &Plan, part: &mut Part) -> Result<()> {
     let use_ctl = ctl_cost.iter().all(|v| v.len() == cost[0].len());
     let metric_vals = if use_ctl { &ctl_cost } else { &cost };
     let metric_name = if use_ctl {
-        "controller+estimator time per step"
+        "controller+estimator time per step (median call)"
     } else {
         "closed-loop wall time per step"
     };
@@ -714,11 +727,9 @@ fn case_figure(
         )
         .band(t0, t1, "disturbance");
         if let Some(d) = raw.d_true.get(j) {
-            dp = dp.with(Series::new(
-                "true D",
-                raw.t[lo..hi].to_vec(),
-                d[lo..hi].to_vec(),
-            ));
+            dp = dp.with(
+                Series::new("true D", raw.t[lo..hi].to_vec(), d[lo..hi].to_vec()).colour("#000000"),
+            );
             csv = csv.column(format!("d_true_j{}", j + 1), d[lo..hi].to_vec());
         }
         for ctl in &err_ctls {
@@ -730,7 +741,7 @@ fn case_figure(
                 } else {
                     csv
                 };
-                ep = ep.with(Series::new(*ctl, r.t[l..h].to_vec(), e));
+                ep = ep.with(Series::new(*ctl, r.t[l..h].to_vec(), e).colour(colour_of(ctl)));
                 if let Some(dh) = r.d_hat.get(j) {
                     if [RAW, BKS_SMOOTH, BKS_ADAPTIVE].contains(ctl) {
                         dp = dp.with(
@@ -739,6 +750,7 @@ fn case_figure(
                                 r.t[l..h].to_vec(),
                                 dh[l..h].to_vec(),
                             )
+                            .colour(colour_of(ctl))
                             .dashed(),
                         );
                         if h - l == hi - lo {
@@ -777,11 +789,14 @@ fn figures(sim: &dyn ClosedLoop, plan: &Plan, done: &[Done], part: &mut Part) ->
             for ctl in [PD, RAW, BKS_SMOOTH, BKS_ADAPTIVE, TDO_SMC, NDOB] {
                 if let Some(r) = kept(done, 0, ctl, false) {
                     let (l, h) = slice(r, 0.0, end);
-                    p = p.with(Series::new(
-                        ctl,
-                        r.t[l..h].to_vec(),
-                        r.error[j][l..h].iter().map(|v| v * 1e3).collect(),
-                    ));
+                    p = p.with(
+                        Series::new(
+                            ctl,
+                            r.t[l..h].to_vec(),
+                            r.error[j][l..h].iter().map(|v| v * 1e3).collect(),
+                        )
+                        .colour(colour_of(ctl)),
+                    );
                 }
             }
             panels.push(p.size(620.0, 240.0));

@@ -29,6 +29,9 @@ pub struct SuiteConfig {
     pub seeds: usize,
     /// Seeds per closed-loop comparison (cases × controllers).
     pub comparison_seeds: usize,
+    /// Noise seeds of the servo-joint C5 Monte Carlo (one servo run costs about 1 s: its
+    /// band-limited noise is a long multisine evaluated at every RK4 stage).
+    pub servo_seeds: usize,
     /// Progress bars.
     pub progress: Progress,
 }
@@ -41,6 +44,7 @@ impl SuiteConfig {
                 quick,
                 seeds: 8,
                 comparison_seeds: 1,
+                servo_seeds: 2,
                 progress: Progress::Auto,
             }
         } else {
@@ -48,6 +52,7 @@ impl SuiteConfig {
                 quick,
                 seeds: 50,
                 comparison_seeds: 2,
+                servo_seeds: 10,
                 progress: Progress::Auto,
             }
         }
@@ -125,7 +130,7 @@ fn manipulator_c2_c3_c8(cfg: &SuiteConfig) -> Result<Part> {
 }
 
 fn servo_c4_c5(cfg: &SuiteConfig) -> Result<Part> {
-    servo::run(cfg.quick, cfg.seeds, cfg.progress)
+    servo::run(cfg.quick, cfg.servo_seeds, cfg.progress)
 }
 
 const EXPERIMENTS: [Experiment; 4] = [

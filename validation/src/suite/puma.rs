@@ -10,7 +10,7 @@
 //!
 //! Tracking error e = q_d − q (true q), torque τ (applied, ZOH), D and D̂ in the acceleration
 //! form of the controller crate (rad/s²). The controller's own compute time is measured by a
-//! wrapper around `Controller::control` (C8).
+//! wrapper around `Controller::control` (C8): the median call time × steps.
 
 use super::manipulator::{ClosedLoop, RunSpec};
 use super::record::RunRecord;
@@ -93,10 +93,13 @@ pub fn shipped() -> std::result::Result<Vec<Scenario>, ScenarioError> {
         .collect()
 }
 
-/// Times the controller's `control` calls.
+/// Times the controller's `control` calls: the total, and every call (preallocated, so the
+/// wrapper does not allocate inside the loop) for a median that is robust to preemption by
+/// other processes.
 struct Timed<C> {
     inner: C,
     spent: Duration,
+    calls: Vec<u32>,
 }
 
 impl<C: Controller> Controller for Timed<C> {
@@ -110,12 +113,24 @@ impl<C: Controller> Controller for Timed<C> {
     ) -> std::result::Result<(), bks_controller::Error> {
         let t0 = Instant::now();
         let r = self.inner.control(input, tau_out);
-        self.spent += t0.elapsed();
+        let d = t0.elapsed();
+        self.spent += d;
+        if self.calls.len() < self.calls.capacity() {
+            self.calls.push(d.as_nanos().min(u32::MAX as u128) as u32);
+        }
         r
     }
     fn estimate(&self) -> Option<&[f64]> {
         self.inner.estimate()
     }
+}
+
+fn median_call_s(calls: &mut [u32]) -> Option<f64> {
+    if calls.is_empty() {
+        return None;
+    }
+    calls.sort_unstable();
+    Some(calls[calls.len() / 2] as f64 * 1e-9)
 }
 
 /// The PUMA 560 suite.
@@ -194,9 +209,11 @@ impl ClosedLoop for Puma {
         let mut sim = sc.build().map_err(|e| e.to_string())?;
         let inner = build_controller(spec.controller, sim.plant().nominal(), sc.control_dt)
             .map_err(|e| e.to_string())?;
+        let steps_planned = (sc.duration / sc.control_dt).ceil() as usize + 1;
         let mut ctl = Timed {
             inner,
             spent: Duration::ZERO,
+            calls: Vec::with_capacity(steps_planned),
         };
         let t0 = Instant::now();
         sim.run(&mut ctl).map_err(|e| e.to_string())?;
@@ -225,7 +242,12 @@ impl ClosedLoop for Puma {
                 Vec::new()
             },
             wall_time_s: wall,
-            control_time_s: Some(ctl.spent.as_secs_f64()),
+            // Median call time × steps: robust to the occasional preempted call.
+            control_time_s: Some(
+                median_call_s(&mut ctl.calls)
+                    .unwrap_or(ctl.spent.as_secs_f64() / steps.max(1) as f64)
+                    * steps as f64,
+            ),
             steps,
         })
     }

@@ -478,18 +478,52 @@ fn c3(
                 onoff(noise).to_string(),
             ];
             for ctl in &plan.controllers {
-                let src = if select(pool, case, ctl, noise).is_empty() {
-                    done
-                } else {
-                    pool
-                };
                 row.push(med_cell(
-                    values(&select(src, case, ctl, noise), get),
+                    values(&select(pool, case, ctl, noise), get),
                     1.0,
                     3,
                 ));
             }
             table.row(row);
+        }
+    }
+    // Every controller, from the comparison runs (their own horizon and start-up interval).
+    let cap2 = sim.startup_end();
+    let mut table2 = Table::new(
+        format!(
+            "Start-up of every controller, comparison runs (case {}, {} seed(s), start-up interval [0, {cap2} s)): same metrics; settling time = {cap2} s if not settled",
+            plan.cases.first().copied().unwrap_or(0),
+            plan.seeds.len()
+        ),
+        &[&["metric", "noise"][..], &plan.controllers[..]].concat(),
+    );
+    let metrics2: Vec<(&str, Getter)> = vec![
+        (
+            "convergence time",
+            Box::new(move |m: &RunMetrics| Some(m.convergence_time_s.unwrap_or(cap2))),
+        ),
+        (
+            "start-up RMS error",
+            Box::new(|m: &RunMetrics| Some(m.startup_error * 1e3)),
+        ),
+        (
+            "settling time",
+            Box::new(move |m: &RunMetrics| Some(m.settling_time_s.unwrap_or(cap2))),
+        ),
+    ];
+    if let Some(&case) = plan.cases.first() {
+        for (mname, get) in &metrics2 {
+            for &noise in &plan.noise {
+                let mut row = vec![mname.to_string(), onoff(noise).to_string()];
+                for ctl in &plan.controllers {
+                    row.push(med_cell(
+                        values(&select(done, case, ctl, noise), get),
+                        1.0,
+                        3,
+                    ));
+                }
+                table2.row(row);
+            }
         }
     }
     part.claims.push(ClaimResult::from_comparisons(
@@ -507,7 +541,7 @@ fn c3(
         paragraphs: vec![format!(
             "q(0) = q_d(0) + 0.05 rad on joints 1-3. Definitions (module `metrics`): convergence time = first time |e| <= 10 % of |e(0)|; settling time = the time after which |e| stays inside max(2 % of |e(0)|, 1e-4 rad) until {cap} s; start-up RMS error over [0, {cap} s)."
         )],
-        tables: vec![table],
+        tables: vec![table, table2],
         figures: Vec::new(),
     });
     Ok(())

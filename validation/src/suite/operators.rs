@@ -332,7 +332,12 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
     part.claims.push(ClaimResult::from_comparisons(
         "C7",
         claim_text("C7"),
-        &format!("D_k = BKS_n(e_k) - KS_n(e_k), bounded lambda families; holds per (family, k) if sup |D_k| falls at least 10x from n = {} to n = {}", ns[0], ns[ns.len() - 1]),
+        &format!(
+            "D_k = BKS_n(e_k) - KS_n(e_k), bounded lambda families; holds per (family, k) if sup |D_k| at n = {} is at most half its value at n = {} and the rate p of D ~ n^-p fitted on the second half of the sequence is >= {}",
+            ns[ns.len() - 1],
+            ns[0],
+            min_rate
+        ),
         format!("{}.", ev.join("; ")),
         comps,
     ));

@@ -279,7 +279,7 @@ impl LineChart {
             } else {
                 ""
             };
-            let idx = decimate(&s.x, &s.y, x0, x1, (2.0 * pw) as usize);
+            let idx = decimate(&s.x, &s.y, x0, x1, pw as usize);
             let mut d = String::new();
             let mut pen_up = true;
             for k in idx {

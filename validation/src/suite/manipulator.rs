@@ -252,7 +252,7 @@ pub fn run(
 
     c2(plan, &done, &mut part)?;
     c3(plan, &done, &robust, sim, short, &mut part)?;
-    robustness_section(plan, &robust, &mut part)?;
+    robustness_section(plan, &robust, short, &mut part)?;
     c8(short, plan, &mut part)?;
     figures(sim, plan, &done, &mut part)?;
     metrics_json(plan, &done, &robust, &mut part);
@@ -547,7 +547,12 @@ fn c3(
     Ok(())
 }
 
-fn robustness_section(plan: &Plan, robust: &[Done], part: &mut Part) -> Result<()> {
+fn robustness_section(
+    plan: &Plan,
+    robust: &[Done],
+    short: &dyn ClosedLoop,
+    part: &mut Part,
+) -> Result<()> {
     let Some((case, noise, seeds, ctls)) = &plan.robustness else {
         return Ok(());
     };
@@ -555,8 +560,18 @@ fn robustness_section(plan: &Plan, robust: &[Done], part: &mut Part) -> Result<(
         format!("Robustness Monte Carlo: case {case}, noise {}, {} seeds (model-mismatch factors in [0.8, 1.2])", onoff(*noise), seeds.len()),
         &["controller", "metric", "median", "q10", "q90", "min", "max"],
     );
+    let mut mc_ev = Vec::new();
     for ctl in ctls {
         let sel = select(robust, *case, ctl, *noise);
+        if let Some(v) = values(&sel, |m| Some(m.window_error)) {
+            let s = Spread::of(&v)?;
+            mc_ev.push(format!(
+                "{ctl} {:.1} mrad [q10 {:.1}, q90 {:.1}]",
+                s.median * 1e3,
+                s.q10 * 1e3,
+                s.q90 * 1e3
+            ));
+        }
         let rows: [(&str, Option<Vec<f64>>, f64); 3] = [
             (
                 "window error [mrad]",
@@ -589,9 +604,22 @@ fn robustness_section(plan: &Plan, robust: &[Done], part: &mut Part) -> Result<(
             }
         }
     }
+    if let Some(c2) = part.claims.iter_mut().find(|c| c.id == "C2") {
+        c2.evidence.push_str(&format!(
+            " Robustness Monte Carlo (case {case}, noise {}, {} seeds, short scenario): window error {}.",
+            onoff(*noise),
+            seeds.len(),
+            mc_ev.join(", ")
+        ));
+    }
     part.sections.push(Section {
         title: "Manipulator: robustness Monte Carlo".into(),
-        paragraphs: vec!["Each seed draws new link-mass and inertia factors for the nominal model and new noise realisations.".into()],
+        paragraphs: vec![format!(
+            "Each seed draws new link-mass and inertia factors for the nominal model and new noise realisations. Horizon {} s, disturbance window {:?} s, start-up interval [0, {} s).",
+            short.horizon(),
+            short.window(*case),
+            short.startup_end()
+        )],
         tables: vec![t],
         figures: Vec::new(),
     });

@@ -1,6 +1,6 @@
 //! Forward dynamics of (1) by Cholesky: q̈ = M(q)⁻¹ (τ − C(q,q̇)q̇ − G(q) − F(q̇)).
 
-use super::crba::{crba_from_rotations, crba_unchecked};
+use super::crba::{crba_from_trig, crba_unchecked};
 use super::rnea::{check_data, rnea_unchecked};
 use crate::error::{check_len, check_vec};
 use crate::robot::{Data, Model, MAX_DOF};
@@ -72,7 +72,7 @@ pub(crate) fn forward_unchecked(
     let zero = [0.0; MAX_DOF];
     let mut b = [0.0; MAX_DOF];
     rnea_unchecked(model, data, q, qd, &zero[..n], &mut b[..n]);
-    crba_from_rotations(model, data); // RNEA left the rotations at this q in data.rot
+    crba_from_trig(model, data); // RNEA left sin θ, cos θ at this q in data.st, data.ct
     cholesky(&mut data.mm, n, "mass matrix")?;
     for i in 0..n {
         qdd[i] = tau[i] - b[i];

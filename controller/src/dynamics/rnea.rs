@@ -3,7 +3,7 @@
 //! plant (1) derived from it: G(q), C(q,q̇)q̇, the Christoffel C(q,q̇) matrix, F(q̇).
 
 use crate::error::{check_len, check_vec};
-use crate::robot::dh::dh_rotation;
+use crate::robot::dh::{rot_mul, rot_tr_mul};
 use crate::robot::{Data, Model, MAX_DOF};
 use crate::Error;
 use nalgebra::Vector3;
@@ -23,7 +23,8 @@ pub(crate) fn check_data(model: &Model, data: &Data) -> Result<(), Error> {
 }
 
 /// Rigid-body part only: τ = M_rb(q)q̈ + C q̇ + [G(q) if `gravity`]; no armature, no friction.
-/// Inputs are assumed validated.
+/// Inputs are assumed validated. Leaves sin θ_i, cos θ_i in `data.st`, `data.ct` (for the CRBA
+/// of the same q).
 #[inline]
 pub(crate) fn rnea_rigid(
     model: &Model,
@@ -34,8 +35,59 @@ pub(crate) fn rnea_rigid(
     gravity: bool,
     tau: &mut [f64],
 ) {
+    rnea_core::<true>(model, data, q, qd, qdd, gravity, tau);
+}
+
+/// As [`rnea_rigid`] with `data.st`, `data.ct` already holding sin θ_i, cos θ_i for this q
+/// (e.g. copied from another model's workspace at the same q, same DH offsets).
+#[inline]
+pub(crate) fn rnea_rigid_with_trig(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: bool,
+    tau: &mut [f64],
+) {
+    rnea_core::<false>(model, data, &[], qd, qdd, gravity, tau);
+}
+
+/// Luh–Walker–Paul recursion in link frames. With R_i = Rz(θ_i)Rx(α_i), p*_i the origin of
+/// frame i seen from origin i−1 in frame i, c_i the COM and I_i the COM inertia in frame i:
+///
+/// forward, i = 1..n:  ω_i = R_iᵀ(ω_{i−1} + z₀q̇_i),
+/// ω̇_i = R_iᵀ(ω̇_{i−1} + z₀q̈_i + ω_{i−1} × z₀q̇_i),
+/// v̇_i = ω̇_i × p*_i + ω_i × (ω_i × p*_i) + R_iᵀv̇_{i−1} (v̇₀ = −g),
+/// F_i = m_i(ω̇_i × c_i + ω_i × (ω_i × c_i) + v̇_i), N_i = I_iω̇_i + ω_i × I_iω_i;
+///
+/// backward, i = n..1:  f_i = R_{i+1}f_{i+1} + F_i,
+/// n_i = R_{i+1}n_{i+1} + p*_i × R_{i+1}f_{i+1} + (p*_i + c_i) × F_i + N_i,
+/// τ_i = n_i · R_iᵀz₀ = n_i · [0, sin α_i, cos α_i].
+///
+/// The DH rotations are applied as two plane rotations ([`rot_mul`], [`rot_tr_mul`]), never
+/// as 3×3 matrices. `TRIG`: compute sin θ_i, cos θ_i from q into `data`; otherwise read them.
+#[inline(always)]
+fn rnea_core<const TRIG: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: bool,
+    tau: &mut [f64],
+) {
     let links = model.k();
-    let n = links.len();
+    let n = links.len().min(MAX_DOF);
+    let links = &links[..n];
+    let (qd, qdd, tau) = (&qd[..n], &qdd[..n], &mut tau[..n]);
+    if TRIG {
+        let q = &q[..n];
+        for (i, l) in links.iter().enumerate() {
+            let (st, ct) = (q[i] + l.offset).sin_cos();
+            data.st[i] = st;
+            data.ct[i] = ct;
+        }
+    }
     let mut w = Vector3::<f64>::zeros();
     let mut wd = Vector3::<f64>::zeros();
     let mut vd = if gravity {
@@ -43,17 +95,14 @@ pub(crate) fn rnea_rigid(
     } else {
         Vector3::zeros()
     };
-    for i in 0..n {
-        let l = &links[i];
-        let (st, ct) = (q[i] + l.offset).sin_cos();
-        let r = dh_rotation(st, ct, l.sa, l.ca);
-        data.rot[i] = r;
-        let rt = r.transpose();
+    for (i, l) in links.iter().enumerate() {
+        let (st, ct) = (data.st[i], data.ct[i]);
         let qdi = qd[i];
-        // wd_i = Rᵀ(wd + z0 q̈ + w × z0 q̇), w × z0 = [w_y, −w_x, 0]
-        wd = rt * (wd + Vector3::new(w.y * qdi, -w.x * qdi, qdd[i]));
-        w = rt * Vector3::new(w.x, w.y, w.z + qdi);
-        vd = wd.cross(&l.pstar) + w.cross(&w.cross(&l.pstar)) + rt * vd;
+        // w × z0 q̇ = [w_y, −w_x, 0] q̇
+        let wd_in = wd + Vector3::new(w.y * qdi, -w.x * qdi, qdd[i]);
+        wd = rot_tr_mul(st, ct, l.sa, l.ca, &wd_in);
+        w = rot_tr_mul(st, ct, l.sa, l.ca, &Vector3::new(w.x, w.y, w.z + qdi));
+        vd = wd.cross(&l.pstar) + w.cross(&w.cross(&l.pstar)) + rot_tr_mul(st, ct, l.sa, l.ca, &vd);
         data.fm[i] = if l.mass == 0.0 {
             Vector3::zeros()
         } else {
@@ -70,8 +119,12 @@ pub(crate) fn rnea_rigid(
     for i in (0..n).rev() {
         let l = &links[i];
         let (fr, nr) = if i + 1 < n {
-            let r = &data.rot[i + 1];
-            (r * f, r * nn)
+            let c = &links[i + 1];
+            let (st, ct) = (data.st[i + 1], data.ct[i + 1]);
+            (
+                rot_mul(st, ct, c.sa, c.ca, &f),
+                rot_mul(st, ct, c.sa, c.ca, &nn),
+            )
         } else {
             (Vector3::zeros(), Vector3::zeros())
         };
@@ -116,8 +169,31 @@ pub(crate) fn rnea_unchecked(
     tau: &mut [f64],
 ) {
     rnea_rigid(model, data, q, qd, qdd, true, tau);
+    add_armature_friction(model, qd, qdd, tau);
+}
+
+/// As [`rnea_unchecked`] with sin θ_i, cos θ_i for this q already in `data` (see
+/// [`rnea_rigid_with_trig`]).
+#[inline]
+pub(crate) fn rnea_unchecked_with_trig(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &mut [f64],
+) {
+    rnea_rigid_with_trig(model, data, qd, qdd, true, tau);
+    add_armature_friction(model, qd, qdd, tau);
+}
+
+/// τ += G²J_m q̈ + F(q̇) (armature and the model's friction terms).
+#[inline(always)]
+fn add_armature_friction(model: &Model, qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
     let fr = model.friction();
-    for (i, l) in model.k().iter().enumerate() {
+    let links = model.k();
+    let n = links.len();
+    let (qd, qdd, tau) = (&qd[..n], &qdd[..n], &mut tau[..n]);
+    for (i, l) in links.iter().enumerate() {
         let v = qd[i];
         let mut t = l.armature * qdd[i];
         if fr.viscous {

@@ -10,6 +10,9 @@ use nalgebra::{Matrix3, Vector3};
 #[derive(Debug, Clone)]
 pub struct Data {
     pub(crate) n: usize,
+    /// sin θ_i, cos θ_i at the q of the last kernel call (θ = q + offset).
+    pub(crate) st: [f64; MAX_DOF],
+    pub(crate) ct: [f64; MAX_DOF],
     // RNEA
     pub(crate) rot: [Matrix3<f64>; MAX_DOF],
     pub(crate) fm: [Vector3<f64>; MAX_DOF],
@@ -32,6 +35,8 @@ impl Data {
         let z3 = Vector3::zeros();
         Data {
             n: model.dof(),
+            st: [0.0; MAX_DOF],
+            ct: [1.0; MAX_DOF],
             rot: [Matrix3::identity(); MAX_DOF],
             fm: [z3; MAX_DOF],
             nm: [z3; MAX_DOF],

@@ -79,3 +79,20 @@ pub(crate) fn dh_rotation(st: f64, ct: f64, sa: f64, ca: f64) -> Matrix3<f64> {
 pub(crate) fn dh_origin(st: f64, ct: f64, a: f64, d: f64) -> Vector3<f64> {
     Vector3::new(a * ct, a * st, d)
 }
+
+/// R·v for R = Rz(θ)·Rx(α) (A_i's rotation, frame i → frame i−1) without forming R:
+/// Rx(α) then Rz(θ), 8 multiplications.
+#[inline(always)]
+pub(crate) fn rot_mul(st: f64, ct: f64, sa: f64, ca: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let y = ca * v.y - sa * v.z;
+    let z = sa * v.y + ca * v.z;
+    Vector3::new(ct * v.x - st * y, st * v.x + ct * y, z)
+}
+
+/// Rᵀ·v for R = Rz(θ)·Rx(α) (frame i−1 → frame i): Rz(θ)ᵀ then Rx(α)ᵀ, 8 multiplications.
+#[inline(always)]
+pub(crate) fn rot_tr_mul(st: f64, ct: f64, sa: f64, ca: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let x = ct * v.x + st * v.y;
+    let y = ct * v.y - st * v.x;
+    Vector3::new(x, ca * y + sa * v.z, ca * v.z - sa * y)
+}

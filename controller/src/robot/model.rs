@@ -57,6 +57,13 @@ pub(crate) struct LinkK {
     pub coul_neg: f64,
     /// Origin of frame i relative to origin i−1, in frame i: [a, d sin α, d cos α].
     pub pstar: Vector3<f64>,
+    /// First moment m·c about the origin of frame i, in frame i.
+    pub h: Vector3<f64>,
+    /// Rotational inertia about the origin of frame i, in frame i: I_c + m(|c|²E − c cᵀ).
+    pub jo: Matrix3<f64>,
+    /// Linear part of joint i's motion subspace at the origin of frame i, in frame i:
+    /// a × p* = [0, a cos α, −a sin α] with axis a = Rᵢᵀz₀ = [0, sin α, cos α].
+    pub lin: Vector3<f64>,
 }
 
 /// An immutable serial-chain robot model: standard-DH revolute links with masses, centres of
@@ -165,6 +172,7 @@ impl Model {
             }
             let (sa, ca) = p.alpha.sin_cos();
             let g = p.gear.abs();
+            let com = Vector3::from(p.com);
             links.push(LinkK {
                 sa,
                 ca,
@@ -172,7 +180,7 @@ impl Model {
                 d: p.d,
                 offset: p.offset,
                 mass: p.mass,
-                com: Vector3::from(p.com),
+                com,
                 inertia,
                 inertia_zero: p.inertia.iter().chain(p.products.iter()).all(|v| *v == 0.0),
                 armature: p.gear * p.gear * p.jm,
@@ -180,6 +188,11 @@ impl Model {
                 coul_pos: g * p.coulomb[0],
                 coul_neg: g * p.coulomb[1],
                 pstar: Vector3::new(p.a, p.d * sa, p.d * ca),
+                h: com * p.mass,
+                jo: inertia
+                    + (Matrix3::from_diagonal_element(com.dot(&com)) - com * com.transpose())
+                        * p.mass,
+                lin: Vector3::new(0.0, p.a * ca, -p.a * sa),
             });
         }
         Ok(Model {

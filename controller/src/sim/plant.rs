@@ -12,7 +12,7 @@
 //! **Torque form:** D_τ := M0(q)·D = M0 q̈_true + C0 q̇ + G0 − τ, N·m.
 
 use crate::dynamics::forward::{cholesky, cholesky_solve, forward_unchecked};
-use crate::dynamics::rnea::rnea_unchecked;
+use crate::dynamics::rnea::{rnea_unchecked, rnea_unchecked_with_trig};
 use crate::error::{check_len, check_vec};
 use crate::noise::VibrationNoise;
 use crate::robot::{Data, Model, MAX_DOF};
@@ -27,6 +27,8 @@ pub struct Plant {
     nominal: Model,
     disturbance: Disturbance,
     vibration: Option<VibrationNoise>,
+    /// True and nominal DH joint offsets agree (θ_i = q_i + offset_i is the same in both).
+    same_offsets: bool,
 }
 
 /// Preallocated workspace for the [`Plant`] functions (two [`Data`] and buffers); allocation-free.
@@ -66,11 +68,17 @@ impl Plant {
                 got: nominal.dof(),
             });
         }
+        let same_offsets = truth
+            .links()
+            .iter()
+            .zip(nominal.links())
+            .all(|(a, b)| a.offset == b.offset);
         Ok(Plant {
             truth,
             nominal,
             disturbance,
             vibration,
+            same_offsets,
         })
     }
 
@@ -163,7 +171,8 @@ impl Plant {
     }
 
     /// D from a known true acceleration: D = q̈_true − M0⁻¹(τ − b0); also returns u = M0⁻¹(τ − b0)
-    /// in `u_out`. Inputs unchecked.
+    /// in `u_out`. Inputs unchecked. `qdd_true` must have just been computed by
+    /// [`Plant::accel_unchecked`] at the same q with the same `ws` (its sin θ, cos θ are reused).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn disturbance_from_accel(
@@ -178,11 +187,18 @@ impl Plant {
     ) -> Result<(), Error> {
         let n = self.dof();
         let nd = &mut ws.nominal;
-        rnea_unchecked(&self.nominal, nd, q, qd, &ZEROS[..n], &mut ws.buf[..n]);
+        if self.same_offsets {
+            // the truth was just evaluated at this q: reuse its sin θ, cos θ
+            nd.st = ws.truth.st;
+            nd.ct = ws.truth.ct;
+            rnea_unchecked_with_trig(&self.nominal, nd, qd, &ZEROS[..n], &mut ws.buf[..n]);
+        } else {
+            rnea_unchecked(&self.nominal, nd, q, qd, &ZEROS[..n], &mut ws.buf[..n]);
+        }
         for i in 0..n {
             u_out[i] = tau[i] - ws.buf[i];
         }
-        crate::dynamics::crba::crba_from_rotations(&self.nominal, nd); // rotations from RNEA above
+        crate::dynamics::crba::crba_from_trig(&self.nominal, nd); // sin θ, cos θ from RNEA above
         cholesky(&mut nd.mm, n, "nominal mass matrix")?;
         cholesky_solve(&nd.mm, n, u_out);
         for i in 0..n {

@@ -48,7 +48,9 @@ fn validate_quick_writes_the_whole_report() {
         }
     }
     assert!(v["timings"]["total"].as_f64().unwrap() > 0.0);
-    for f in v["files"].as_array().unwrap() {
+    let files = v["files"].as_array().unwrap();
+    assert!(files.len() >= 20, "{files:?}");
+    for f in files {
         assert!(out.join(f.as_str().unwrap()).is_file(), "{f}");
     }
     for f in [

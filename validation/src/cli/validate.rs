@@ -43,15 +43,20 @@ pub fn run(args: &Args) -> Result<()> {
         cfg.progress = Progress::Hidden;
     }
     let report = suite::run(&cfg).context("validation suite")?;
-    report
+    let paths = report
         .write(&args.out)
         .with_context(|| format!("--out {}", args.out.display()))?;
+    let files: Vec<String> = paths
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
+        .collect();
     let wall = start.elapsed().as_secs_f64();
     let summary = &report.summary;
     if args.json {
         let mut v = serde_json::to_value(summary).context("serialising the summary")?;
         if let Some(o) = v.as_object_mut() {
             o.insert("out".into(), args.out.display().to_string().into());
+            o.insert("files".into(), files.clone().into());
             o.insert("wall_time_s".into(), wall.into());
         }
         crate::cli::common::print_json(&v)?;

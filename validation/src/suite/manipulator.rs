@@ -187,13 +187,18 @@ pub fn run(
 ) -> Result<Part> {
     let mut part = Part::default();
     let fig_seed = plan.seeds.first().copied();
+    // Noise-on records are kept only for the case of the vibration-noise figure.
+    let noise_case = if plan.cases.contains(&2) {
+        Some(2)
+    } else {
+        plan.cases.first().copied()
+    };
     let mut jobs = Vec::new();
     for &case in &plan.cases {
         for &controller in &plan.controllers {
             for &noise in &plan.noise {
                 for &seed in &plan.seeds {
-                    let keep =
-                        Some(seed) == fig_seed && (!noise || case == 2 || plan.cases.len() == 1);
+                    let keep = Some(seed) == fig_seed && (!noise || Some(case) == noise_case);
                     jobs.push(Job {
                         spec: RunSpec {
                             case,
@@ -914,12 +919,12 @@ fn figures(sim: &dyn ClosedLoop, plan: &Plan, done: &[Done], part: &mut Part) ->
             names.push(name);
         }
     }
-    if plan.noise.contains(&true) {
-        let case = if plan.cases.contains(&2) {
-            2
-        } else {
-            plan.cases[0]
-        };
+    let noise_case = if plan.cases.contains(&2) {
+        Some(2)
+    } else {
+        plan.cases.first().copied()
+    };
+    if let (true, Some(case)) = (plan.noise.contains(&true), noise_case) {
         let name = format!("fig09_case{case}_vibration_noise");
         let title =
             format!("Case {case} with vibration noise: tracking error and disturbance estimate");

@@ -40,7 +40,11 @@ pub fn render(r: &Report) -> String {
         esc(&s.tool),
         if s.quick { "quick (--quick)" } else { "full" }
     );
-    out.push_str("<h2>Verdicts</h2>\n<table><tr><th>claim</th><th>statement</th><th>verdict</th><th>evidence</th><th>decision rule</th></tr>");
+    out.push_str(&format!(
+        "<h2>Verdicts</h2>\n<p>{}</p>\n",
+        esc(&s.verdict_counts())
+    ));
+    out.push_str("<table><tr><th>claim</th><th>statement</th><th>verdict</th><th>evidence</th><th>decision rule</th></tr>");
     for c in &s.claims {
         out.push_str(&format!(
             "<tr class=\"{}\"><td>{}</td><td>{}</td><td><b>{}</b></td><td>{}</td><td>{}</td></tr>",

@@ -40,6 +40,8 @@ pub fn render(r: &Report) -> String {
         if s.quick { "quick (`--quick`)" } else { "full" }
     ));
     out.push_str("## Verdicts\n\n");
+    out.push_str(&s.verdict_counts());
+    out.push_str("\n\n");
     let mut v = Table::new("", &["claim", "statement", "verdict", "evidence"]);
     for c in &s.claims {
         v.row(vec![

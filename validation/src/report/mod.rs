@@ -129,6 +129,22 @@ fn check_name(name: &str) -> Result<()> {
     }
 }
 
+impl Summary {
+    /// One sentence counting the verdicts, e.g. `Of 8 claims: 3 hold, 3 hold only when …,
+    /// 2 do not hold, 0 not measured.`
+    pub fn verdict_counts(&self) -> String {
+        let n = |k: &str| self.claims.iter().filter(|c| c.verdict_kind == k).count();
+        format!(
+            "Of {} claims: {} hold, {} hold only under a named condition, {} do not hold, {} not measured.",
+            self.claims.len(),
+            n("holds"),
+            n("holds_only_when"),
+            n("does_not_hold"),
+            n("not_measured")
+        )
+    }
+}
+
 impl Report {
     /// All files of the report: (relative name, bytes). `summary.files` is filled in.
     pub fn render(&self) -> Result<Vec<(String, Vec<u8>)>> {

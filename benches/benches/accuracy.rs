@@ -363,7 +363,7 @@ fn accuracy(c: &mut Criterion<SupError>) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(5))
         .measurement_time(Duration::from_millis(10))
-        .nresamples(1000);
+        .nresamples(2000);
     for r in &rows {
         let id = BenchmarkId::new(format!("{}/{}", r.function, r.operator), r.n);
         // 24 significant bits: e × iters is then exact for iters < 2²⁹ and criterion's

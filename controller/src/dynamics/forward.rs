@@ -1,4 +1,4 @@
-//! Forward dynamics of (1) by Cholesky: q̈ = M(q)⁻¹ (τ − C(q,q̇)q̇ − G(q) − F(q̇)).
+//! Forward dynamics of (1) by Cholesky (square-root-free, M = L D Lᵀ): q̈ = M(q)⁻¹ (τ − C(q,q̇)q̇ − G(q) − F(q̇)).
 
 use super::crba::{crba_from_trig, crba_unchecked};
 use super::rnea::{check_data, rnea_unchecked};
@@ -6,17 +6,26 @@ use crate::error::{check_len, check_vec};
 use crate::robot::{Data, Model, MAX_DOF};
 use crate::Error;
 
-/// In-place Cholesky M = L Lᵀ of the leading n×n block (lower triangle overwritten with L).
+/// In-place square-root-free Cholesky M = L D Lᵀ of the leading n×n block: the strict lower
+/// triangle is overwritten with the unit-lower L, the diagonal with D; returns 1/D (so that the
+/// solves multiply instead of divide). Only the lower triangle of `a` is read.
+///
+/// Pivot j: D_j = M_jj − Σ_{k<j} L_jk² D_k (the square of LLᵀ's pivot); L_ij =
+/// (M_ij − Σ_{k<j} L_ik L_jk D_k)/D_j.
 #[inline]
-pub(crate) fn cholesky(
+pub(crate) fn ldlt(
     a: &mut [[f64; MAX_DOF]; MAX_DOF],
     n: usize,
     what: &'static str,
-) -> Result<(), Error> {
+) -> Result<[f64; MAX_DOF], Error> {
+    let n = n.min(MAX_DOF);
+    let mut inv = [0.0; MAX_DOF];
+    let mut c = [0.0; MAX_DOF];
     for j in 0..n {
         let mut d = a[j][j];
         for k in 0..j {
-            d -= a[j][k] * a[j][k];
+            c[k] = a[j][k] * a[k][k]; // L_jk D_k
+            d -= a[j][k] * c[k];
         }
         if d <= 0.0 || !d.is_finite() {
             return Err(Error::NotPositiveDefinite {
@@ -25,36 +34,43 @@ pub(crate) fn cholesky(
                 pivot: d,
             });
         }
-        let d = d.sqrt();
         a[j][j] = d;
-        let inv = 1.0 / d;
+        let r = 1.0 / d;
+        inv[j] = r;
         for i in (j + 1)..n {
             let mut s = a[i][j];
             for k in 0..j {
-                s -= a[i][k] * a[j][k];
+                s -= a[i][k] * c[k];
             }
-            a[i][j] = s * inv;
+            a[i][j] = s * r;
         }
     }
-    Ok(())
+    Ok(inv)
 }
 
-/// Solves L Lᵀ x = b in place (b overwritten with x).
+/// Solves L D Lᵀ x = b in place (b overwritten with x), L and `inv` = 1/D from [`ldlt`].
 #[inline]
-pub(crate) fn cholesky_solve(l: &[[f64; MAX_DOF]; MAX_DOF], n: usize, b: &mut [f64]) {
+pub(crate) fn ldlt_solve(
+    l: &[[f64; MAX_DOF]; MAX_DOF],
+    inv: &[f64; MAX_DOF],
+    n: usize,
+    b: &mut [f64],
+) {
+    let n = n.min(MAX_DOF);
+    let b = &mut b[..n];
     for i in 0..n {
         let mut s = b[i];
         for k in 0..i {
             s -= l[i][k] * b[k];
         }
-        b[i] = s / l[i][i];
+        b[i] = s;
     }
     for i in (0..n).rev() {
-        let mut s = b[i];
+        let mut s = b[i] * inv[i];
         for k in (i + 1)..n {
             s -= l[k][i] * b[k];
         }
-        b[i] = s / l[i][i];
+        b[i] = s;
     }
 }
 
@@ -73,16 +89,16 @@ pub(crate) fn forward_unchecked(
     let mut b = [0.0; MAX_DOF];
     rnea_unchecked(model, data, q, qd, &zero[..n], &mut b[..n]);
     crba_from_trig(model, data); // RNEA left sin θ, cos θ at this q in data.st, data.ct
-    cholesky(&mut data.mm, n, "mass matrix")?;
+    let inv = ldlt(&mut data.mm, n, "mass matrix")?;
     for i in 0..n {
         qdd[i] = tau[i] - b[i];
     }
-    cholesky_solve(&data.mm, n, qdd);
+    ldlt_solve(&data.mm, &inv, n, qdd);
     Ok(())
 }
 
 /// Forward dynamics of the plant (1): q̈ = M(q)⁻¹(τ − C(q,q̇)q̇ − G(q) − F(q̇)), rad/s², for the
-/// total joint torque `tau` (N·m; the simulator passes τ + τ_d). RNEA bias + CRBA + Cholesky;
+/// total joint torque `tau` (N·m; the simulator passes τ + τ_d). RNEA bias + CRBA + LDLᵀ Cholesky;
 /// allocation-free.
 ///
 /// # Errors
@@ -116,7 +132,7 @@ pub fn solve_mass(model: &Model, data: &mut Data, q: &[f64], b: &mut [f64]) -> R
     check_vec("q", q, n)?;
     check_vec("b", b, n)?;
     crba_unchecked(model, data, q);
-    cholesky(&mut data.mm, n, "mass matrix")?;
-    cholesky_solve(&data.mm, n, b);
+    let inv = ldlt(&mut data.mm, n, "mass matrix")?;
+    ldlt_solve(&data.mm, &inv, n, b);
     Ok(())
 }

@@ -103,10 +103,11 @@ fn rnea_core<const TRIG: bool>(
         wd = rot_tr_mul(st, ct, l.sa, l.ca, &wd_in);
         w = rot_tr_mul(st, ct, l.sa, l.ca, &Vector3::new(w.x, w.y, w.z + qdi));
         vd = wd.cross(&l.pstar) + w.cross(&w.cross(&l.pstar)) + rot_tr_mul(st, ct, l.sa, l.ca, &vd);
+        // F = m(ω̇ × c + ω × (ω × c) + v̇) with h = m c
         data.fm[i] = if l.mass == 0.0 {
             Vector3::zeros()
         } else {
-            (wd.cross(&l.com) + w.cross(&w.cross(&l.com)) + vd) * l.mass
+            wd.cross(&l.h) + w.cross(&w.cross(&l.h)) + vd * l.mass
         };
         data.nm[i] = if l.inertia_zero {
             Vector3::zeros()
@@ -128,8 +129,9 @@ fn rnea_core<const TRIG: bool>(
         } else {
             (Vector3::zeros(), Vector3::zeros())
         };
-        nn = nr + l.pstar.cross(&fr) + (l.pstar + l.com).cross(&data.fm[i]) + data.nm[i];
+        // p* × R f_{i+1} + (p* + c) × F_i = p* × f_i + c × F_i
         f = fr + data.fm[i];
+        nn = nr + l.pstar.cross(&f) + l.com.cross(&data.fm[i]) + data.nm[i];
         // joint axis z_{i−1} in frame i is Rᵢᵀ z0 = [0, sin α, cos α]
         tau[i] = nn.y * l.sa + nn.z * l.ca;
     }

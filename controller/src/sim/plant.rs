@@ -11,7 +11,7 @@
 //! error, friction and τ_d; it depends on the applied τ (equivalently on u) whenever M ≠ M0.
 //! **Torque form:** D_τ := M0(q)·D = M0 q̈_true + C0 q̇ + G0 − τ, N·m.
 
-use crate::dynamics::forward::{cholesky, cholesky_solve, forward_unchecked};
+use crate::dynamics::forward::{forward_unchecked, ldlt, ldlt_solve};
 use crate::dynamics::rnea::{rnea_unchecked, rnea_unchecked_with_trig};
 use crate::error::{check_len, check_vec};
 use crate::noise::VibrationNoise;
@@ -199,8 +199,8 @@ impl Plant {
             u_out[i] = tau[i] - ws.buf[i];
         }
         crate::dynamics::crba::crba_from_trig(&self.nominal, nd); // sin θ, cos θ from RNEA above
-        cholesky(&mut nd.mm, n, "nominal mass matrix")?;
-        cholesky_solve(&nd.mm, n, u_out);
+        let inv = ldlt(&mut nd.mm, n, "nominal mass matrix")?;
+        ldlt_solve(&nd.mm, &inv, n, u_out);
         for i in 0..n {
             d[i] = qdd_true[i] - u_out[i];
         }

@@ -4,29 +4,82 @@
 use std::process::{Command, Output};
 
 fn bks(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bks")).args(args).output().expect("run bks")
+    Command::new(env!("CARGO_BIN_EXE_bks"))
+        .args(args)
+        .output()
+        .expect("run bks")
 }
 
 #[test]
 fn json_has_the_contract_keys_with_one_value_per_joint() {
-    for name in ["pd", "raw", "bks-smooth", "bks-adaptive", "tdo-smc", "ndob", "oracle"] {
-        let out = bks(&["simulate", "--case", "3", "--controller", name, "--duration", "0.5", "--json"]);
-        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+    for name in [
+        "pd",
+        "raw",
+        "bks-smooth",
+        "bks-adaptive",
+        "tdo-smc",
+        "ndob",
+        "oracle",
+    ] {
+        let out = bks(&[
+            "simulate",
+            "--case",
+            "3",
+            "--controller",
+            name,
+            "--duration",
+            "0.5",
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let text = String::from_utf8(out.stdout).unwrap();
-        assert_eq!(text.trim_end().lines().count(), 1, "exactly one JSON object");
+        assert_eq!(
+            text.trim_end().lines().count(),
+            1,
+            "exactly one JSON object"
+        );
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(v["case"], 3);
         assert_eq!(v["controller"], name);
         assert!(v["wall_time_s"].as_f64().unwrap() > 0.0);
         let m = &v["metrics"];
-        for key in ["rms_error", "max_error", "window_rms_error", "estimation_rms_error", "settling_time_s", "effort", "chattering"] {
+        for key in [
+            "rms_error",
+            "max_error",
+            "window_rms_error",
+            "estimation_rms_error",
+            "settling_time_s",
+            "effort",
+            "chattering",
+        ] {
             assert_eq!(m[key].as_array().map(Vec::len), Some(6), "{name} {key}");
         }
-        for key in ["rms_error", "max_error", "estimation_rms_error", "effort", "chattering"] {
-            assert!(m[key].as_array().unwrap().iter().all(|x| x.as_f64().is_some_and(f64::is_finite)), "{name} {key}");
+        for key in [
+            "rms_error",
+            "max_error",
+            "estimation_rms_error",
+            "effort",
+            "chattering",
+        ] {
+            assert!(
+                m[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .all(|x| x.as_f64().is_some_and(f64::is_finite)),
+                "{name} {key}"
+            );
         }
         // the run ends at 0.5 s, before the case-3 window [5, 9] s
-        assert!(m["window_rms_error"].as_array().unwrap().iter().all(|x| x.is_null()));
+        assert!(m["window_rms_error"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|x| x.is_null()));
         // start offset 0.05 rad on joints 1–3 bounds the whole-run max error from below
         assert!(m["max_error"][0].as_f64().unwrap() >= 0.05 - 1e-12);
     }
@@ -37,15 +90,43 @@ fn window_metrics_appear_when_the_run_covers_the_window() {
     let dir = std::env::temp_dir().join(format!("bks_cli_sim_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("short.toml");
-    std::fs::write(&f, "duration = 1.0\n[disturbance]\ncase = 1\nwindow = [0.3, 0.6]\n").unwrap();
-    let out = bks(&["simulate", "--scenario", f.to_str().unwrap(), "--controller", "raw", "--noise", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::write(
+        &f,
+        "duration = 1.0\n[disturbance]\ncase = 1\nwindow = [0.3, 0.6]\n",
+    )
+    .unwrap();
+    let out = bks(&[
+        "simulate",
+        "--scenario",
+        f.to_str().unwrap(),
+        "--controller",
+        "raw",
+        "--noise",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["case"], 1);
-    assert!(v["metrics"]["window_rms_error"].as_array().unwrap().iter().all(|x| x.as_f64().is_some_and(|e| e > 0.0)));
-    let table = bks(&["simulate", "--scenario", f.to_str().unwrap(), "--controller", "ndob"]);
+    assert!(v["metrics"]["window_rms_error"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|x| x.as_f64().is_some_and(|e| e > 0.0)));
+    let table = bks(&[
+        "simulate",
+        "--scenario",
+        f.to_str().unwrap(),
+        "--controller",
+        "ndob",
+    ]);
     assert!(table.status.success());
-    assert!(String::from_utf8(table.stdout).unwrap().contains("window_rms_error"));
+    assert!(String::from_utf8(table.stdout)
+        .unwrap()
+        .contains("window_rms_error"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -63,12 +144,30 @@ fn bad_input_exits_2_with_one_line() {
     assert_exit2(&["simulate"], "--scenario");
     assert_exit2(&["simulate", "--case", "5"], "--case");
     assert_exit2(&["simulate", "--case", "0"], "--case");
-    assert_exit2(&["simulate", "--case", "1", "--controller", "pid"], "--controller");
-    assert_exit2(&["simulate", "--case", "1", "--scenario", "x.toml"], "--scenario");
-    assert_exit2(&["simulate", "--case", "1", "--duration=-1", "--json"], "--duration");
-    assert_exit2(&["simulate", "--case", "1", "--duration", "nan"], "--duration");
-    assert_exit2(&["simulate", "--case", "1", "--duration", "0.0015"], "duration");
-    assert_exit2(&["simulate", "--scenario", "/nonexistent/bks.toml"], "--scenario");
+    assert_exit2(
+        &["simulate", "--case", "1", "--controller", "pid"],
+        "--controller",
+    );
+    assert_exit2(
+        &["simulate", "--case", "1", "--scenario", "x.toml"],
+        "--scenario",
+    );
+    assert_exit2(
+        &["simulate", "--case", "1", "--duration=-1", "--json"],
+        "--duration",
+    );
+    assert_exit2(
+        &["simulate", "--case", "1", "--duration", "nan"],
+        "--duration",
+    );
+    assert_exit2(
+        &["simulate", "--case", "1", "--duration", "0.0015"],
+        "duration",
+    );
+    assert_exit2(
+        &["simulate", "--scenario", "/nonexistent/bks.toml"],
+        "--scenario",
+    );
     let dir = std::env::temp_dir().join(format!("bks_cli_bad_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("bad.toml");

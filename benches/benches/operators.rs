@@ -1,4 +1,5 @@
-//! Operator kernels (issue 2 item 4): evaluation cost per point at n = 6, 40, 1000, 10⁶ (the
+//! Operator kernels (issue 2 item 4): evaluation cost per point at n = 6, 40, 1000, 10⁶, plus
+//! both sides of the Horner / windowed-sum switch (160, 161) and 10⁵ (the
 //! fast coefficient-form path, with the direct basis sum timed alongside where affordable), and
 //! the preparation cost (cell means by adaptive Gauss–Legendre, then the banded transform).
 //!
@@ -29,7 +30,7 @@ fn eval(c: &mut Criterion) {
     let xs = points(256);
     let mut g = c.benchmark_group("operators/eval_per_point");
     g.throughput(Throughput::Elements(xs.len() as u64));
-    for &n in &[6_usize, 40, 1000, 1_000_000] {
+    for &n in &[6_usize, 40, 160, 161, 1000, 100_000, 1_000_000] {
         let op = Operator::new(OperatorSpec::Bk { n }).unwrap();
         let p = op.prepare_values(&exp_means(n)).unwrap();
         g.bench_with_input(BenchmarkId::new("bk_fast", n), &n, |b, _| {

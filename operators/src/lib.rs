@@ -39,6 +39,7 @@ pub mod error;
 pub mod functional;
 pub mod moments;
 pub mod operator;
+mod eval;
 pub mod optimize;
 pub mod quadrature;
 pub mod samples;

@@ -2,9 +2,9 @@
 //! validated at construction, reduced once to Bernstein (q-Bernstein, Pólya) coefficients by a
 //! [`Banded`] transform (SPEC §2.2 item 6), and evaluated fast by [`Prepared`].
 
-use crate::basis::bernstein::BernsteinPoly;
 use crate::basis::{alpha, bernstein, extended, lambda, polya, q, Banded, Basis};
 use crate::error::{check_x, Error, Interval, Result};
+use crate::eval::BernsteinEval;
 use crate::functional::{Func, Functional, Target};
 use crate::samples::Samples;
 
@@ -392,7 +392,7 @@ impl Operator {
         let mut g = vec![0.0; self.transform.rows()];
         self.transform.apply(values, &mut g)?;
         let poly = match self.family {
-            Family::Bernstein => Poly::Bernstein(BernsteinPoly::new(g)),
+            Family::Bernstein => Poly::Bernstein(BernsteinEval::new(g)),
             Family::Q(qq) => Poly::Q(qq, g),
             Family::Polya(a) => Poly::Polya(a, g),
         };
@@ -427,16 +427,27 @@ impl Operator {
     }
 }
 
+/// The terms k ∈ [lo, hi] of the Bernstein sum Σ_k G_k b_{n,k}(x) that the fast path keeps
+/// for n > 160: a window around n·min(x, 1−x) (indices mirrored, k ↦ n − k, when x > ½) whose
+/// complement carries binomial mass ≤ 2 exp(−L) = 2^−55 by Bernstein's inequality
+/// P(|K − nx| ≥ t) ≤ 2 exp(−t²/(2(n x(1−x) + t/3))), with t solving the exponent = L = 56 ln 2.
+/// Returns (lo, hi) in mirrored indices for x > ½.
+pub fn significant_window(n: usize, x: f64) -> (usize, usize) {
+    crate::eval::window(n, x.min(1.0 - x))
+}
+
 #[derive(Debug, Clone, PartialEq)]
 enum Poly {
-    Bernstein(BernsteinPoly),
+    Bernstein(BernsteinEval),
     Q(f64, Vec<f64>),
     Polya(f64, Vec<f64>),
 }
 
 /// An operator applied to one f, in coefficient form: L_n(f; x) = Σ_j G_j β_j(x) with β the
-/// Bernstein (q-Bernstein, Pólya) basis of [`Operator::degree`]. O(n) per point for moderate
-/// n and O(√n) significant terms for large n (see [`basis::bernstein`]).
+/// Bernstein (q-Bernstein, Pólya) basis of [`Operator::degree`] (SPEC §2.2 item 6). Bernstein
+/// family: interleaved Horner chains for n ≤ 160 and, for larger n, the normalised pmf sum over
+/// the Bernstein-inequality window of [`significant_window`] (≈ 17.6 √(n x(1−x)) terms, dropped
+/// mass ≤ 2^−55, so the truncation error is ≤ 2^−54 max|G|); see the `eval` module docs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prepared {
     poly: Poly,
@@ -454,7 +465,7 @@ impl Prepared {
     #[inline]
     pub fn eval_unchecked(&self, x: f64) -> f64 {
         match &self.poly {
-            Poly::Bernstein(p) => p.eval_unchecked(x),
+            Poly::Bernstein(p) => p.eval(x),
             Poly::Q(qq, g) => q::eval(g, *qq, x),
             Poly::Polya(a, g) => polya::eval(g, *a, x),
         }
@@ -486,7 +497,14 @@ impl Prepared {
     /// The coefficient form evaluated as a direct sum with literal basis values (oracle).
     pub fn eval_direct(&self, x: f64) -> f64 {
         match &self.poly {
-            Poly::Bernstein(p) => p.eval_direct(x),
+            Poly::Bernstein(p) => {
+                let g = p.coefficients();
+                let n = g.len() - 1;
+                g.iter()
+                    .enumerate()
+                    .map(|(k, v)| v * bernstein::value_direct(n, k, x))
+                    .sum()
+            }
             Poly::Q(qq, g) => {
                 let n = g.len() - 1;
                 g.iter()

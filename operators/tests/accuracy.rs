@@ -274,3 +274,122 @@ fn sample_weights_reproduce_the_operator_on_the_interpolant() {
         }
     }
 }
+
+// ------------------------------------------- large-n window (issue 2, n > 160 fast path)
+
+/// b_{n,k}(y) for all k, normalised to Σ = 1, from the mode outwards (f64 ratio chain over the
+/// whole range; entries below ~1e-300 of the mode underflow to 0, far below what is checked).
+fn pmf(n: usize, y: f64) -> Vec<f64> {
+    let mut w = vec![0.0; n + 1];
+    let ks = (((n + 1) as f64 * y).floor() as usize).min(n);
+    w[ks] = 1.0;
+    let s = y / (1.0 - y);
+    for k in ks..n {
+        w[k + 1] = w[k] * (n - k) as f64 / (k + 1) as f64 * s;
+    }
+    for k in (1..=ks).rev() {
+        w[k - 1] = w[k] * k as f64 / (n - k + 1) as f64 / s;
+    }
+    let tot: f64 = w.iter().sum();
+    w.iter().map(|v| v / tot).collect()
+}
+
+/// The documented truncation bound: the binomial mass outside `significant_window` is
+/// ≤ 2 exp(−L) = 2^−55 (Bernstein's inequality), checked against the exact pmf; and the
+/// window is not wastefully wide (≤ 18.5 σ + 60 terms).
+#[test]
+fn significant_window_drops_at_most_2_pow_minus_55() {
+    use bks_operators::operator::significant_window;
+    let bound = 2f64.powi(-55);
+    for &n in &[161_usize, 400, 1000, 10_000, 1_000_000] {
+        for &x in &[1e-9, 1e-4, 0.01, 0.1, 0.25, 0.5, 0.7, 0.999, 1.0 - 1e-7] {
+            let y = f64::min(x, 1.0 - x);
+            let p = pmf(n, y);
+            let (lo, hi) = significant_window(n, x);
+            let dropped: f64 = p[..lo].iter().sum::<f64>() + p[hi + 1..].iter().sum::<f64>();
+            assert!(dropped <= bound, "n = {n}, x = {x}: dropped {dropped:e}");
+            let sigma = (n as f64 * y * (1.0 - y)).sqrt();
+            let width = (hi - lo + 1) as f64;
+            assert!(
+                width <= 18.5 * sigma + 60.0,
+                "n = {n}, x = {x}: {width} terms"
+            );
+        }
+    }
+}
+
+/// Σ G_k b_{n,k}(x) in double-double over the full significant range (weights by a
+/// double-double ratio chain from the mode until they fall below 1e-40 of it).
+fn dd_pmf_sum(g: &[f64], x: f64) -> f64 {
+    let n = g.len() - 1;
+    let xd = Dd(x, 0.0);
+    let omx = two_sum(1.0, -x);
+    let ks = (((n + 1) as f64 * x).floor() as usize).min(n);
+    let (mut num, mut den) = (Dd(g[ks], 0.0), Dd(1.0, 0.0));
+    // up: w_{k+1} = w_k (n−k) x / ((k+1)(1−x)); down: w_{k−1} = w_k k (1−x) / ((n−k+1) x).
+    let div = |a: Dd, b: Dd| {
+        let q = a.0 / b.0;
+        let r = add(a, mul(Dd(-q, 0.0), b));
+        two_sum(q, r.0 / b.0)
+    };
+    let mut w = Dd(1.0, 0.0);
+    for k in ks..n {
+        w = div(
+            mul(mul(w, Dd((n - k) as f64, 0.0)), xd),
+            mul(Dd((k + 1) as f64, 0.0), omx),
+        );
+        num = add(num, mul(w, Dd(g[k + 1], 0.0)));
+        den = add(den, w);
+        if w.0 < 1e-40 {
+            break;
+        }
+    }
+    let mut w = Dd(1.0, 0.0);
+    for k in (1..=ks).rev() {
+        w = div(
+            mul(mul(w, Dd(k as f64, 0.0)), omx),
+            mul(Dd((n - k + 1) as f64, 0.0), xd),
+        );
+        num = add(num, mul(w, Dd(g[k - 1], 0.0)));
+        den = add(den, w);
+        if w.0 < 1e-40 {
+            break;
+        }
+    }
+    let q = div(num, den);
+    q.0 + q.1
+}
+
+/// The windowed fast path at large n against the double-double pmf sum: relative error
+/// ≤ 1e-12 up to n = 10⁶, for smooth (exp means) and rough (alternating) coefficients.
+#[test]
+fn large_n_matches_double_double_pmf_sum() {
+    let mut worst: f64 = 0.0;
+    for &n in &[1000_usize, 20_000, 1_000_000] {
+        let smooth = exp_means(n);
+        let rough: Vec<f64> = (0..=n)
+            .map(|k| 2.0 + if k % 2 == 0 { 1.0 } else { -0.5 } + (k % 7) as f64 / 7.0)
+            .collect();
+        for g in [smooth, rough] {
+            let op = Operator::new(OperatorSpec::Bk { n }).unwrap();
+            let p = op.prepare_values(&g).unwrap();
+            for &x in &[
+                1e-7,
+                0.01,
+                0.123456789,
+                0.3,
+                0.5,
+                0.61803398875,
+                0.9,
+                1.0 - 1e-6,
+            ] {
+                let want = dd_pmf_sum(p.coefficients(), x);
+                let got = p.eval(x).unwrap();
+                let rel = (got - want).abs() / want.abs();
+                worst = worst.max(rel);
+                assert!(rel <= REL_TOL, "n = {n}, x = {x}: rel {rel:e}");
+            }
+        }
+    }
+    eprintln!("worst relative error vs double-double pmf sum (n <= 1e6): {worst:e}");
+}

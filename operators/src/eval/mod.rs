@@ -1,0 +1,282 @@
+//! Fast evaluation of a polynomial in Bernstein form P(x) = Σ_{k=0}^{n} G_k b_{n,k}(x),
+//! b_{n,k}(x) = C(n,k) x^k (1−x)^{n−k} (SPEC §2, the coefficient form of SPEC §2.2 item 6;
+//! issue 2 item 4). [`Prepared`](crate::Prepared) uses it for every Bernstein-family operator.
+//!
+//! Both schemes first mirror x > ½ to y = 1 − x (exact, Sterbenz) with the coefficients read in
+//! reverse order, so that s = y/(1−y) ≤ 1 and no weight grows without bound.
+//!
+//! * n ≤ [`HORNER_MAX`]: Schumaker–Volk — Horner in s on the pre-scaled coefficients
+//!   C(n,k)G_k, times (1−y)^n. The dependency chain is cut to ⌈(n+1)/[`LANES`]⌉ steps by
+//!   [`LANES`] interleaved chains in s^LANES (coefficients padded with zeros to a multiple of
+//!   [`LANES`], both orientations stored, so the x ≤ ½ / x > ½ choice is a slice offset, not a
+//!   code path). Every term is bounded by C(n,k)|G_k| ≤ 2^n max|G|; the error is O(n ε)
+//!   Σ_k b_{n,k}|G_k|.
+//! * n > [`HORNER_MAX`]: a truncated, normalised pmf sum over the window of [`window`] (a
+//!   Bernstein-inequality bound, see there): with the relative weights w_{j+1} = w_j r_j,
+//!   r_j = (n−j)/(j+1)·s, P = Σ w_j G_j / Σ w_j over the window (partition of unity makes the
+//!   normaliser free and removes any need for the absolute size of b_{n,j}). The serial
+//!   multiply chain is broken into [`STRIDE`] independent lanes: lane c holds the weights of
+//!   j ≡ lo + c (mod STRIDE) and steps with w_{j+STRIDE} = w_j ρ_j s^STRIDE, where
+//!   ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i) is tabulated in `prepare` (correctly rounded via a
+//!   double-double quotient, n + 1 doubles). The hot loop therefore has no division, no
+//!   branch and no bounds check, and runs on contiguous chunks of G and ρ. No overflow,
+//!   underflow or NaN for any n: all weights lie between the window edge and the mode, i.e.
+//!   within exp(±O(L)) of each other with L = [`LN_TAIL`].
+
+/// Largest degree evaluated by the Horner (Schumaker–Volk) scheme.
+pub const HORNER_MAX: usize = 160;
+
+/// Interleaved Horner chains (n ≤ [`HORNER_MAX`]).
+pub const LANES: usize = 4;
+
+/// Interleaved pmf lanes of the windowed sum (n > [`HORNER_MAX`]).
+pub const STRIDE: usize = 8;
+
+/// L = 56 ln 2: the window drops at most 2e^{−L} = 2^{−55} of the binomial mass (see [`window`]).
+pub const LN_TAIL: f64 = 56.0 * std::f64::consts::LN_2;
+
+/// The significant window [lo, hi] of b_{n,·}(y), 0 ≤ y ≤ 1.
+///
+/// **Truncation bound.** K ~ Bin(n, y) has mean μ = ny and variance σ² = ny(1−y); Bernstein's
+/// inequality (the summands are bounded by 1) gives, for t > 0 and each tail,
+/// P(±(K − μ) ≥ t) ≤ exp(−t² / (2(σ² + t/3))).
+/// With t = L/3 + √(L²/9 + 2Lσ²) the exponent is exactly −L, so the mass outside
+/// (μ − t, μ + t) is τ ≤ 2e^{−L} = 2^{−55} for L = [`LN_TAIL`]. One extra unit is added to t
+/// against rounding in μ and t, and lo is rounded down (more terms, never fewer). The
+/// normalised truncated sum P̃ = Σ_win b G / Σ_win b then satisfies
+/// |P̃ − P| = |Σ_out b_k (G_k − P̃)| ≤ 2τ max|G| ≤ 2^{−54} max|G| (< ε/2 · max|G|).
+/// For large n the window holds ≈ 2·√(2L)·σ ≈ 17.6σ terms (≈ 2·(2L/3) terms when σ → 0).
+pub fn window(n: usize, y: f64) -> (usize, usize) {
+    let nf = n as f64;
+    let mu = nf * y;
+    let var = mu * (1.0 - y);
+    let l = LN_TAIL;
+    let t = l / 3.0 + (l * l / 9.0 + 2.0 * l * var).sqrt() + 1.0;
+    // `as usize` truncates toward zero and saturates negatives to 0.
+    let lo = (mu - t) as usize;
+    let hi = ((mu + t) as usize).min(n);
+    (lo.min(hi), hi)
+}
+
+/// A polynomial in Bernstein form, prepared for fast evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct BernsteinEval {
+    g: Vec<f64>,
+    kind: Kind,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Kind {
+    /// Scaled coefficients C(n,k)G_k, zero-padded to `m` (a multiple of [`LANES`]), forward
+    /// then reversed: `c[..m]` for x ≤ ½, `c[m..]` for x > ½.
+    Horner { c: Vec<f64>, m: usize },
+    /// ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i), j = 0..=n (0 once a factor reaches zero).
+    Window { rho: Vec<f64> },
+}
+
+impl BernsteinEval {
+    /// From the coefficients G_0..G_n (n = len − 1 ≥ 0).
+    pub(crate) fn new(g: Vec<f64>) -> Self {
+        let n = g.len() - 1;
+        let kind = if n <= HORNER_MAX {
+            let m = (n + 1).div_ceil(LANES) * LANES;
+            let mut c = vec![0.0; 2 * m];
+            let mut binom = 1.0;
+            for (k, gk) in g.iter().enumerate() {
+                c[k] = binom * gk;
+                c[m + n - k] = binom * gk;
+                binom = binom * (n - k) as f64 / (k + 1) as f64;
+            }
+            Kind::Horner { c, m }
+        } else {
+            Kind::Window {
+                rho: (0..=n).map(|j| stride_ratio(n, j)).collect(),
+            }
+        };
+        Self { g, kind }
+    }
+
+    /// Coefficients G_k.
+    pub(crate) fn coefficients(&self) -> &[f64] {
+        &self.g
+    }
+
+    /// P(x) for x ∈ [0, 1] (unchecked: the caller validates x).
+    #[inline]
+    pub(crate) fn eval(&self, x: f64) -> f64 {
+        match &self.kind {
+            Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
+            Kind::Window { rho } => windowed(&self.g, rho, x),
+        }
+    }
+}
+
+/// Σ_{k<m} c_k s^k · z^n with [`LANES`] chains in s^LANES; `c` holds both orientations.
+#[inline]
+fn horner(c: &[f64], m: usize, n: usize, x: f64) -> f64 {
+    let rev = x > 0.5;
+    let y = if rev { 1.0 - x } else { x };
+    let z = 1.0 - y; // = x exactly when mirrored
+    let off = usize::from(rev) * m;
+    let cs = &c[off..off + m];
+    let s = y / z;
+    let s2 = s * s;
+    let t = s2 * s2;
+    let mut p = [0.0_f64; LANES];
+    for ch in cs.rchunks_exact(LANES) {
+        for (pj, cj) in p.iter_mut().zip(ch) {
+            *pj = *pj * t + cj;
+        }
+    }
+    let v = (p[0] + p[1] * s) + (p[2] + p[3] * s) * s2;
+    v * z.powi(n as i32)
+}
+
+/// ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i), rounded once from double-double numerator and
+/// denominator products (so each lane step adds one rounding from ρ).
+fn stride_ratio(n: usize, j: usize) -> f64 {
+    if j + STRIDE > n {
+        return 0.0; // a factor (n − j − i) is zero: the weight past k = n vanishes
+    }
+    let (mut num, mut den) = (Dd(1.0, 0.0), Dd(1.0, 0.0));
+    for i in 0..STRIDE {
+        num = num.mul_f64((n - j - i) as f64);
+        den = den.mul_f64((j + 1 + i) as f64);
+    }
+    num.div_to_f64(den)
+}
+
+/// Double-double (hi + lo) for the table ρ (prepare time only).
+#[derive(Clone, Copy)]
+struct Dd(f64, f64);
+
+/// Dekker split (exact, no FMA needed).
+fn split(a: f64) -> (f64, f64) {
+    let c = 134_217_729.0 * a; // 2^27 + 1
+    let hi = c - (c - a);
+    (hi, a - hi)
+}
+
+/// a·b = p + e exactly.
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    let (ah, al) = split(a);
+    let (bh, bl) = split(b);
+    (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+}
+
+fn quick_two_sum(a: f64, b: f64) -> Dd {
+    let s = a + b;
+    Dd(s, b - (s - a))
+}
+
+impl Dd {
+    fn mul_f64(self, b: f64) -> Dd {
+        let (p, e) = two_prod(self.0, b);
+        quick_two_sum(p, e + self.1 * b)
+    }
+    /// self / d rounded to f64 (one correction step: error ≤ ½ ulp + O(2^−100)).
+    fn div_to_f64(self, d: Dd) -> f64 {
+        let q = self.0 / d.0;
+        let (p, e) = two_prod(q, d.0);
+        let r = ((self.0 - p) - e) + self.1 - q * d.1;
+        q + r / d.0
+    }
+}
+
+/// The windowed, normalised pmf sum (n > [`HORNER_MAX`]).
+fn windowed(g: &[f64], rho: &[f64], x: f64) -> f64 {
+    let n = g.len() - 1;
+    if x <= 0.0 {
+        return g[0];
+    }
+    if x >= 1.0 {
+        return g[n];
+    }
+    let rev = x > 0.5;
+    let y = if rev { 1.0 - x } else { x }; // exact (Sterbenz)
+    let s = y / (1.0 - y);
+    let (lo, hi) = window(n, y);
+    if rev {
+        lanes::<true>(g, rho, n, s, lo, hi)
+    } else {
+        lanes::<false>(g, rho, n, s, lo, hi)
+    }
+}
+
+/// Σ_{j=lo}^{hi} w_j G'_j / Σ w_j with G'_j = G_{n−j} if `REV`, else G_j.
+#[inline(always)]
+fn lanes<const REV: bool>(g: &[f64], rho: &[f64], n: usize, s: f64, lo: usize, hi: usize) -> f64 {
+    let gp = |j: usize| if REV { g[n - j] } else { g[j] };
+    // Lane c starts at j = lo + c with the exact-ratio prefix weight (w_lo = 1).
+    let mut w = [0.0_f64; STRIDE];
+    let mut acc = 1.0_f64;
+    for (c, wc) in w.iter_mut().enumerate() {
+        *wc = acc;
+        let j = lo + c;
+        acc *= (n.saturating_sub(j)) as f64 / (j + 1) as f64 * s;
+    }
+    let mut sp = s; // s^STRIDE by squaring (STRIDE is a power of two)
+    for _ in 0..STRIDE.trailing_zeros() {
+        sp *= sp;
+    }
+    let mut num = [0.0_f64; STRIDE];
+    let mut den = [0.0_f64; STRIDE];
+    let len = hi + 1 - lo;
+    let blocks = len / STRIDE;
+    let body = blocks * STRIDE;
+    let rs = &rho[lo..lo + body];
+    if REV {
+        // j = lo.. ↔ k = n − lo, descending: reversed chunks, lanes reversed within.
+        let gs = &g[n + 1 - lo - body..=n - lo];
+        for (gc, rc) in gs.rchunks_exact(STRIDE).zip(rs.chunks_exact(STRIDE)) {
+            let mut gv = [0.0; STRIDE];
+            for (c, v) in gv.iter_mut().enumerate() {
+                *v = gc[STRIDE - 1 - c];
+            }
+            step(&mut num, &mut den, &mut w, &gv, rc, sp);
+        }
+    } else {
+        let gs = &g[lo..lo + body];
+        for (gc, rc) in gs.chunks_exact(STRIDE).zip(rs.chunks_exact(STRIDE)) {
+            step(&mut num, &mut den, &mut w, gc, rc, sp);
+        }
+    }
+    for c in 0..len - body {
+        let v = gp(lo + body + c);
+        num[c] += w[c] * v;
+        den[c] += w[c];
+    }
+    let (mut tn, mut td) = (0.0, 0.0);
+    for c in 0..STRIDE {
+        tn += num[c];
+        td += den[c];
+    }
+    tn / td
+}
+
+/// One block of the lanes: num += w·G, den += w, w ← w·ρ·s^STRIDE, as three separate passes
+/// over the lanes. `den` adds the weights in pair-swapped order (c ^ 1; only the total Σ den
+/// is used): this keeps LLVM's SLP vectoriser from packing (num_c, den_c) pairs, which costs
+/// a shuffle and a scalar multiply per term (−12 % instructions, measured with callgrind).
+#[inline(always)]
+fn step(
+    num: &mut [f64; STRIDE],
+    den: &mut [f64; STRIDE],
+    w: &mut [f64; STRIDE],
+    gc: &[f64],
+    rc: &[f64],
+    sp: f64,
+) {
+    let gc: &[f64; STRIDE] = gc.try_into().expect("chunk of STRIDE");
+    let rc: &[f64; STRIDE] = rc.try_into().expect("chunk of STRIDE");
+    for c in 0..STRIDE {
+        num[c] += w[c] * gc[c];
+    }
+    for c in 0..STRIDE {
+        den[c] += w[c ^ 1];
+    }
+    for c in 0..STRIDE {
+        w[c] *= rc[c] * sp;
+    }
+}

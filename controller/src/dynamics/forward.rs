@@ -1,7 +1,7 @@
 //! Forward dynamics of (1) by Cholesky (square-root-free, M = L D Lᵀ): q̈ = M(q)⁻¹ (τ − C(q,q̇)q̇ − G(q) − F(q̇)).
 
 use super::crba::{crba_from_trig, crba_unchecked};
-use super::rnea::{check_data, rnea_unchecked};
+use super::rnea::{check_data, rnea_unchecked_with_trig};
 use crate::error::{check_len, check_vec};
 use crate::robot::{Data, Model, MAX_DOF};
 use crate::Error;
@@ -84,11 +84,30 @@ pub(crate) fn forward_unchecked(
     tau: &[f64],
     qdd: &mut [f64],
 ) -> Result<(), Error> {
+    let n = model.dof().min(MAX_DOF);
+    let q = &q[..n];
+    for (i, l) in model.k()[..n].iter().enumerate() {
+        let (st, ct) = (q[i] + l.offset).sin_cos();
+        data.st[i] = st;
+        data.ct[i] = ct;
+    }
+    forward_unchecked_with_trig(model, data, qd, tau, qdd)
+}
+
+/// As [`forward_unchecked`] with sin θ_i, cos θ_i of this q already in `data.st`, `data.ct`.
+#[inline]
+pub(crate) fn forward_unchecked_with_trig(
+    model: &Model,
+    data: &mut Data,
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut [f64],
+) -> Result<(), Error> {
     let n = model.dof();
     let zero = [0.0; MAX_DOF];
     let mut b = [0.0; MAX_DOF];
-    rnea_unchecked(model, data, q, qd, &zero[..n], &mut b[..n]);
-    crba_from_trig(model, data); // RNEA left sin θ, cos θ at this q in data.st, data.ct
+    rnea_unchecked_with_trig(model, data, qd, &zero[..n], &mut b[..n]);
+    crba_from_trig(model, data);
     let inv = ldlt(&mut data.mm, n, "mass matrix")?;
     for i in 0..n {
         qdd[i] = tau[i] - b[i];

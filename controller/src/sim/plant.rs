@@ -11,7 +11,7 @@
 //! error, friction and τ_d; it depends on the applied τ (equivalently on u) whenever M ≠ M0.
 //! **Torque form:** D_τ := M0(q)·D = M0 q̈_true + C0 q̇ + G0 − τ, N·m.
 
-use crate::dynamics::forward::{forward_unchecked, ldlt, ldlt_solve};
+use crate::dynamics::forward::{forward_unchecked, forward_unchecked_with_trig, ldlt, ldlt_solve};
 use crate::dynamics::rnea::{rnea_unchecked, rnea_unchecked_with_trig};
 use crate::error::{check_len, check_vec};
 use crate::noise::VibrationNoise;
@@ -30,6 +30,22 @@ pub struct Plant {
     /// True and nominal DH joint offsets agree (θ_i = q_i + offset_i is the same in both).
     same_offsets: bool,
 }
+
+/// sin θ_i, cos θ_i of the true model at a state q_a (the first stage of an RK4 step), from
+/// which the other stages' values are obtained by the angle-addition formula
+/// sin(θ_a + δ) = sin θ_a cos δ + cos θ_a sin δ, cos(θ_a + δ) = cos θ_a cos δ − sin θ_a sin δ
+/// with δ = q − q_a and Taylor polynomials of sin δ, cos δ (|δ| ≤ [`TRIG_ANCHOR_MAX`]; beyond,
+/// sin/cos are evaluated directly). Exact to rounding: the omitted Taylor terms are
+/// < δ⁹/9! ≈ 3e-24 relative.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TrigAnchor {
+    q: [f64; MAX_DOF],
+    st: [f64; MAX_DOF],
+    ct: [f64; MAX_DOF],
+}
+
+/// Largest |q − q_a| (rad) for which [`TrigAnchor`] uses the angle-addition formula.
+const TRIG_ANCHOR_MAX: f64 = 1e-2;
 
 /// Preallocated workspace for the [`Plant`] functions (two [`Data`] and buffers); allocation-free.
 #[derive(Debug, Clone)]
@@ -136,6 +152,57 @@ impl Plant {
             tt[i] += tau[i];
         }
         forward_unchecked(&self.truth, &mut ws.truth, q, qd, &tt[..n], qdd)
+    }
+
+    /// The truth's sin θ, cos θ at q, left in `ws` by the last [`Plant::accel_unchecked`] at q.
+    #[inline]
+    pub(crate) fn trig_anchor(&self, ws: &PlantWorkspace, q: &[f64]) -> TrigAnchor {
+        let n = self.dof();
+        let mut a = TrigAnchor {
+            q: [0.0; MAX_DOF],
+            st: ws.truth.st,
+            ct: ws.truth.ct,
+        };
+        a.q[..n].copy_from_slice(&q[..n]);
+        a
+    }
+
+    /// As [`Plant::accel_unchecked`] at a state q near the anchor's (see [`TrigAnchor`]).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn accel_near_unchecked(
+        &self,
+        ws: &mut PlantWorkspace,
+        anchor: &TrigAnchor,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        t: f64,
+        qdd: &mut [f64],
+    ) -> Result<(), Error> {
+        let n = self.dof().min(MAX_DOF);
+        let links = self.truth.links();
+        let q = &q[..n];
+        for i in 0..n {
+            let d = q[i] - anchor.q[i];
+            let (st, ct) = if d.abs() <= TRIG_ANCHOR_MAX {
+                let d2 = d * d;
+                let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+                let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+                let (sa, ca) = (anchor.st[i], anchor.ct[i]);
+                (sa * cd + ca * sd, ca * cd - sa * sd)
+            } else {
+                (q[i] + links[i].offset).sin_cos()
+            };
+            ws.truth.st[i] = st;
+            ws.truth.ct[i] = ct;
+        }
+        let mut tt = [0.0; MAX_DOF];
+        self.external_torque(t, &mut tt[..n]);
+        for i in 0..n {
+            tt[i] += tau[i];
+        }
+        forward_unchecked_with_trig(&self.truth, &mut ws.truth, qd, &tt[..n], qdd)
     }
 
     /// True acceleration q̈ = M⁻¹(τ + τ_d(t) − Cq̇ − G − F) of (1), rad/s².

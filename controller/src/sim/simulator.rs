@@ -295,9 +295,6 @@ impl Simulator {
                 controller.estimate(),
             );
         }
-        let mut accel = |ts: f64, q: &[f64], v: &[f64], a: &mut [f64]| {
-            plant.accel_unchecked(ws, q, v, &tau[..n], ts, a)
-        };
         let limits = self.cfg.limits;
         match &mut self.dp {
             None => {
@@ -305,13 +302,28 @@ impl Simulator {
                 for s in 0..self.substeps {
                     let ts = t + s as f64 * h;
                     if s > 0 {
-                        accel(ts, &self.q[..n], &self.qd[..n], &mut a1[..n])?;
+                        plant.accel_unchecked(
+                            ws,
+                            &self.q[..n],
+                            &self.qd[..n],
+                            &tau[..n],
+                            ts,
+                            &mut a1[..n],
+                        )?;
                     }
-                    rk4_step(n, ts, h, &mut self.q, &mut self.qd, &a1, &mut accel)?;
+                    // stages 2–4 reuse the first stage's sin θ, cos θ (angle addition)
+                    let anchor = plant.trig_anchor(ws, &self.q[..n]);
+                    let mut stage = |ts: f64, q: &[f64], v: &[f64], a: &mut [f64]| {
+                        plant.accel_near_unchecked(ws, &anchor, q, v, &tau[..n], ts, a)
+                    };
+                    rk4_step(n, ts, h, &mut self.q, &mut self.qd, &a1, &mut stage)?;
                     Self::check_state(&limits, ts + h, &self.q[..n], &self.qd[..n])?;
                 }
             }
             Some(st) => {
+                let mut accel = |ts: f64, q: &[f64], v: &[f64], a: &mut [f64]| {
+                    plant.accel_unchecked(ws, q, v, &tau[..n], ts, a)
+                };
                 let mut check =
                     |ts: f64, q: &[f64], v: &[f64]| Self::check_state(&limits, ts, q, v);
                 dp_integrate(

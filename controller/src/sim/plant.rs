@@ -187,8 +187,15 @@ impl Plant {
             let d = q[i] - anchor.q[i];
             let (st, ct) = if d.abs() <= TRIG_ANCHOR_MAX {
                 let d2 = d * d;
-                let sd = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
-                let cd = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+                // Horner forms of the Taylor series (multiplications by 1/k, no divisions)
+                let sd = d
+                    * (1.0
+                        - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+                let cd = 1.0
+                    - d2 * 0.5
+                        * (1.0
+                            - d2 * (1.0 / 12.0)
+                                * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
                 let (sa, ca) = (anchor.st[i], anchor.ct[i]);
                 (sa * cd + ca * sd, ca * cd - sa * sd)
             } else {

@@ -12,13 +12,29 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test's own thread is counted: libtest's main thread may allocate at any time
+    // (timing reports, output capture), which made a process-wide count flaky.
+    static ON: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count() {
+    if ON.with(|c| c.get()) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
 
@@ -36,6 +52,14 @@ fn servo_steps_do_not_allocate() {
     let vib = BandLimitedNoise::new(0.02, [80.0, 200.0], 1).unwrap();
     let mut enc = EncoderNoise::new(1e-4, 2).unwrap();
     let mut x = TwoMassState::default();
+    ON.with(|c| c.set(true));
+    // The counter must see an allocation on this thread, or the zero below proves nothing.
+    let probe = ALLOCATIONS.load(Ordering::SeqCst);
+    std::hint::black_box(vec![1.0_f64; 4]);
+    assert!(
+        ALLOCATIONS.load(Ordering::SeqCst) > probe,
+        "the counter missed a Vec allocation"
+    );
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     let mut acc = 0.0;
     for k in 0..2000 {
@@ -57,6 +81,7 @@ fn servo_steps_do_not_allocate() {
             + dob.load_torque();
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
+    ON.with(|c| c.set(false));
     std::hint::black_box(acc);
     assert_eq!(after - before, 0, "a servo step allocated");
 }

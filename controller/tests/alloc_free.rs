@@ -15,16 +15,25 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test thread is counted: libtest's main thread may allocate at any time.
+    static COUNT_THIS_THREAD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        if COUNT_THIS_THREAD.with(|c| c.get()) {
+            ALLOCS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        if COUNT_THIS_THREAD.with(|c| c.get()) {
+            ALLOCS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -40,6 +49,7 @@ fn count<F: FnMut()>(mut f: F) -> usize {
 
 #[test]
 fn zero_allocations_per_step_and_per_kernel_call() {
+    COUNT_THIS_THREAD.with(|c| c.set(true));
     // the counter itself works (so a zero below means something)
     assert!(count(|| drop(std::hint::black_box(vec![1u8; 10]))) >= 1);
     // kernels

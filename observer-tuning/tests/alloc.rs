@@ -9,9 +9,16 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test thread is counted: libtest's main thread may allocate at any time.
+    static COUNT_THIS_THREAD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNT_THIS_THREAD.with(|c| c.get()) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -24,6 +31,14 @@ static GLOBAL: Counting = Counting;
 
 #[test]
 fn observer_step_does_not_allocate() {
+    COUNT_THIS_THREAD.with(|c| c.set(true));
+    // The counter must see an allocation on this thread, or a zero below proves nothing.
+    let probe = ALLOCATIONS.load(Ordering::SeqCst);
+    drop(std::hint::black_box(vec![0u8; 16]));
+    assert!(
+        ALLOCATIONS.load(Ordering::SeqCst) > probe,
+        "the counter missed a Vec allocation"
+    );
     let g = Gains::from_tracking_index(0.2, 1e-3).unwrap();
     let mut obs = AbgObserver::new(g);
     obs.reset(0.0, 0.0, 0.0);

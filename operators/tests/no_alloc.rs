@@ -8,9 +8,16 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the test thread is counted: libtest's main thread may allocate at any time.
+    static COUNT_THIS_THREAD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        if COUNT_THIS_THREAD.with(|c| c.get()) {
+            ALLOCS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
@@ -23,6 +30,14 @@ static A: Counting = Counting;
 
 #[test]
 fn evaluation_paths_do_not_allocate() {
+    COUNT_THIS_THREAD.with(|c| c.set(true));
+    // The counter must see an allocation on this thread, or a zero below proves nothing.
+    let probe = ALLOCS.load(Ordering::SeqCst);
+    drop(std::hint::black_box(vec![0u8; 16]));
+    assert!(
+        ALLOCS.load(Ordering::SeqCst) > probe,
+        "the counter missed a Vec allocation"
+    );
     let specs = [
         OperatorSpec::bks_paper(),
         OperatorSpec::Bk { n: 5000 },

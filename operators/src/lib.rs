@@ -36,10 +36,10 @@
 pub mod basis;
 pub mod convergence;
 pub mod error;
+mod eval;
 pub mod functional;
 pub mod moments;
 pub mod operator;
-mod eval;
 pub mod optimize;
 pub mod quadrature;
 pub mod samples;

@@ -55,21 +55,8 @@ use super::{non_negative, positive, ServoError};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Raised-cosine pulse h(t; t0, t1) with edge width w, lying inside [t0, t1] (SPEC §4):
-/// ½(1 − cos(π(t − t0)/w)) on [t0, t0 + w], 1 on [t0 + w, t1 − w], ½(1 − cos(π(t1 − t)/w)) on
-/// [t1 − w, t1], 0 outside. Dimensionless.
-#[inline]
-pub fn pulse(t: f64, t0: f64, t1: f64, w: f64) -> f64 {
-    if t <= t0 || t >= t1 {
-        0.0
-    } else if t < t0 + w {
-        0.5 * (1.0 - (PI * (t - t0) / w).cos())
-    } else if t > t1 - w {
-        0.5 * (1.0 - (PI * (t1 - t) / w).cos())
-    } else {
-        1.0
-    }
-}
+/// Raised-cosine pulse h(t; t0, t1) of SPEC §4 — the one the manipulator disturbance cases use.
+pub use crate::disturbance::pulse;
 
 /// The experiment's settings (module docs), as scenario data; `Default` is the C4 run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -16,12 +16,34 @@
 //!   r_j = (n−j)/(j+1)·s, P = Σ w_j G_j / Σ w_j over the window (partition of unity makes the
 //!   normaliser free and removes any need for the absolute size of b_{n,j}). The serial
 //!   multiply chain is broken into [`STRIDE`] independent lanes: lane c holds the weights of
-//!   j ≡ lo + c (mod STRIDE) and steps with w_{j+STRIDE} = w_j ρ_j s^STRIDE, where
+//!   j ≡ c (mod STRIDE) and steps with w_{j+STRIDE} = w_j ρ_j s^STRIDE, where
 //!   ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i) is tabulated in `prepare` (correctly rounded via a
-//!   double-double quotient, n + 1 doubles). The hot loop therefore has no division, no
-//!   branch and no bounds check, and runs on contiguous chunks of G and ρ. No overflow,
-//!   underflow or NaN for any n: all weights lie between the window edge and the mode, i.e.
-//!   within exp(±O(L)) of each other with L = [`LN_TAIL`].
+//!   double-double quotient). No overflow, underflow or NaN for any n: all weights lie
+//!   between the window edge and the mode, i.e. within exp(±O(L)) of each other with
+//!   L = [`LN_TAIL`].
+//!
+//!   **Memory layout.** The window is widened to whole blocks of [`STRIDE`] indices, and the
+//!   data of a block — its [`STRIDE`] coefficients, then its [`STRIDE`] ratios, 128 bytes on
+//!   two cache lines — is stored contiguously, twice: once forward, (G_j, ρ_j), for x ≤ ½, and
+//!   once mirrored, (G_{n−j}, ρ_j), for x > ½ (32 bytes per coefficient in all, zero-padded
+//!   past j = n). Either orientation is therefore one forward stream with no in-register
+//!   reversal, and the hot loop has no division, no branch, no bounds check and no tail. At
+//!   n = 10⁶ the window is ≈ 6900 terms ≈ 110 kB per point, read from L3: the loop is
+//!   bandwidth-bound there, compute-bound when the tables fit in L2.
+//!
+//!   **Run-time dispatch (the crate's one `unsafe`).** On x86-64 the block loop also exists as
+//!   an AVX2 copy (the same always-inlined code compiled with `#[target_feature(enable =
+//!   "avx2")]`), chosen when `is_x86_feature_detected!("avx2")` (cached by std: one relaxed
+//!   atomic load) says the CPU has it; otherwise, and on every other target, the baseline
+//!   build runs. Calling a `target_feature` function needs one `unsafe` block, allowed locally
+//!   (`#[allow(unsafe_code)]` on the private `block_sum_dispatch` only, with its SAFETY
+//!   argument: the feature was detected at run time). Both copies perform the same IEEE
+//!   operations in the same order per lane — Rust never contracts a·b + c into an FMA and no
+//!   `mul_add` is used — so the results are bit-identical (tested on many x at n = 161, 1000,
+//!   10⁵). The per-lane accumulators leave the loop through `std::hint::black_box` and the
+//!   weight sum adds w_{c ⊕ STRIDE/2}: both only steer LLVM's SLP vectoriser away from packing
+//!   (num_c, den_c) pairs (which costs shuffles and scalar multiplies per term), neither
+//!   changes a result.
 
 /// Largest degree evaluated by the Horner (Schumaker–Volk) scheme.
 pub const HORNER_MAX: usize = 160;
@@ -42,10 +64,13 @@ pub const LN_TAIL: f64 = 56.0 * std::f64::consts::LN_2;
 /// P(±(K − μ) ≥ t) ≤ exp(−t² / (2(σ² + t/3))).
 /// With t = L/3 + √(L²/9 + 2Lσ²) the exponent is exactly −L, so the mass outside
 /// (μ − t, μ + t) is τ ≤ 2e^{−L} = 2^{−55} for L = [`LN_TAIL`]. One extra unit is added to t
-/// against rounding in μ and t, and lo is rounded down (more terms, never fewer). The
+/// against rounding in μ and t, lo is rounded down, and the window is then widened to whole
+/// [`STRIDE`] blocks (lo down to a multiple of STRIDE, hi up to the end of its block, capped at
+/// n): more terms, never fewer, so the dropped mass only shrinks. The
 /// normalised truncated sum P̃ = Σ_win b G / Σ_win b then satisfies
 /// |P̃ − P| = |Σ_out b_k (G_k − P̃)| ≤ 2τ max|G| ≤ 2^{−54} max|G| (< ε/2 · max|G|).
-/// For large n the window holds ≈ 2·√(2L)·σ ≈ 17.6σ terms (≈ 2·(2L/3) terms when σ → 0).
+/// For large n the window holds ≈ 2·√(2L)·σ ≈ 17.6σ terms (≈ 2·(2L/3) terms when σ → 0),
+/// plus at most 2(STRIDE − 1) for the block alignment.
 pub fn window(n: usize, y: f64) -> (usize, usize) {
     let nf = n as f64;
     let mu = nf * y;
@@ -55,7 +80,10 @@ pub fn window(n: usize, y: f64) -> (usize, usize) {
     // `as usize` truncates toward zero and saturates negatives to 0.
     let lo = (mu - t) as usize;
     let hi = ((mu + t) as usize).min(n);
-    (lo.min(hi), hi)
+    // Widen to whole STRIDE blocks (more terms, never fewer).
+    let lo = lo.min(hi) / STRIDE * STRIDE;
+    let hi = (hi / STRIDE * STRIDE + STRIDE - 1).min(n);
+    (lo, hi)
 }
 
 /// A polynomial in Bernstein form, prepared for fast evaluation.
@@ -70,8 +98,19 @@ enum Kind {
     /// Scaled coefficients C(n,k)G_k, zero-padded to `m` (a multiple of [`LANES`]), forward
     /// then reversed: `c[..m]` for x ≤ ½, `c[m..]` for x > ½.
     Horner { c: Vec<f64>, m: usize },
-    /// ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i), j = 0..=n (0 once a factor reaches zero).
-    Window { rho: Vec<f64> },
+    /// The window data in [`Block`]s of [`STRIDE`] indices j = STRIDE·b + c, zero-padded past
+    /// j = n: `fwd` holds (G_j, ρ_j) for x ≤ ½, `rev` the mirrored (G_{n−j}, ρ_j) for x > ½, so
+    /// either orientation is one forward stream.
+    Window { fwd: Vec<Block>, rev: Vec<Block> },
+}
+
+/// [`STRIDE`] consecutive coefficients and their lane ratios
+/// ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i) (0 once a factor reaches zero), cache-line aligned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+struct Block {
+    g: [f64; STRIDE],
+    rho: [f64; STRIDE],
 }
 
 impl BernsteinEval {
@@ -89,9 +128,21 @@ impl BernsteinEval {
             }
             Kind::Horner { c, m }
         } else {
-            Kind::Window {
-                rho: (0..=n).map(|j| stride_ratio(n, j)).collect(),
+            let nb = (n + 1).div_ceil(STRIDE);
+            let zero = Block {
+                g: [0.0; STRIDE],
+                rho: [0.0; STRIDE],
+            };
+            let (mut fwd, mut rev) = (vec![zero; nb], vec![zero; nb]);
+            for j in 0..=n {
+                let (b, c) = (j / STRIDE, j % STRIDE);
+                let r = stride_ratio(n, j);
+                fwd[b].g[c] = g[j];
+                fwd[b].rho[c] = r;
+                rev[b].g[c] = g[n - j];
+                rev[b].rho[c] = r;
             }
+            Kind::Window { fwd, rev }
         };
         Self { g, kind }
     }
@@ -106,7 +157,17 @@ impl BernsteinEval {
     pub(crate) fn eval(&self, x: f64) -> f64 {
         match &self.kind {
             Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
-            Kind::Window { rho } => windowed(&self.g, rho, x),
+            Kind::Window { fwd, rev } => windowed(&self.g, fwd, rev, x, block_sum_dispatch),
+        }
+    }
+
+    /// [`Self::eval`] with the windowed sum forced onto the baseline build (the oracle of the
+    /// run-time dispatch in tests).
+    #[cfg(test)]
+    pub(crate) fn eval_baseline(&self, x: f64) -> f64 {
+        match &self.kind {
+            Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
+            Kind::Window { fwd, rev } => windowed(&self.g, fwd, rev, x, block_sum_baseline),
         }
     }
 }
@@ -184,8 +245,17 @@ impl Dd {
     }
 }
 
-/// The windowed, normalised pmf sum (n > [`HORNER_MAX`]).
-fn windowed(g: &[f64], rho: &[f64], x: f64) -> f64 {
+/// The windowed, normalised pmf sum (n > [`HORNER_MAX`]): prefix weights of the [`STRIDE`]
+/// lanes at the block-aligned window edge, then [`block_sum`] over the window's blocks of the
+/// layout of the orientation (`rev` for x > ½).
+#[inline(always)]
+fn windowed(
+    g: &[f64],
+    fwd: &[Block],
+    rev: &[Block],
+    x: f64,
+    sum: impl FnOnce(&[Block], [f64; STRIDE], f64) -> f64,
+) -> f64 {
     let n = g.len() - 1;
     if x <= 0.0 {
         return g[0];
@@ -193,22 +263,13 @@ fn windowed(g: &[f64], rho: &[f64], x: f64) -> f64 {
     if x >= 1.0 {
         return g[n];
     }
-    let rev = x > 0.5;
-    let y = if rev { 1.0 - x } else { x }; // exact (Sterbenz)
+    let mirrored = x > 0.5;
+    let y = if mirrored { 1.0 - x } else { x }; // exact (Sterbenz)
     let s = y / (1.0 - y);
-    let (lo, hi) = window(n, y);
-    if rev {
-        lanes::<true>(g, rho, n, s, lo, hi)
-    } else {
-        lanes::<false>(g, rho, n, s, lo, hi)
-    }
-}
-
-/// Σ_{j=lo}^{hi} w_j G'_j / Σ w_j with G'_j = G_{n−j} if `REV`, else G_j.
-#[inline(always)]
-fn lanes<const REV: bool>(g: &[f64], rho: &[f64], n: usize, s: f64, lo: usize, hi: usize) -> f64 {
-    let gp = |j: usize| if REV { g[n - j] } else { g[j] };
-    // Lane c starts at j = lo + c with the exact-ratio prefix weight (w_lo = 1).
+    let (lo, hi) = window(n, y); // lo ≡ 0 (mod STRIDE)
+                                 // Lane c starts at j = lo + c with the exact-ratio prefix weight (w_lo = 1); weights
+                                 // past k = n are 0 (the factor n − j vanishes), so the zero padding of the last block
+                                 // contributes nothing.
     let mut w = [0.0_f64; STRIDE];
     let mut acc = 1.0_f64;
     for (c, wc) in w.iter_mut().enumerate() {
@@ -220,33 +281,36 @@ fn lanes<const REV: bool>(g: &[f64], rho: &[f64], n: usize, s: f64, lo: usize, h
     for _ in 0..STRIDE.trailing_zeros() {
         sp *= sp;
     }
+    let blocks = if mirrored { rev } else { fwd };
+    sum(&blocks[lo / STRIDE..=hi / STRIDE], w, sp)
+}
+
+/// Σ w_j G'_j / Σ w_j over whole blocks: per block num += w·G', den += w, w ← w·ρ·s^STRIDE,
+/// as three separate passes over the lanes, then the lanes summed in order c = 0..STRIDE.
+/// `den` adds the weights with the vector halves swapped (c ⊕ STRIDE/2, shuffle-free for 2- and
+/// 4-wide vectors; only the total Σ den is used), and the accumulators pass through
+/// `black_box` before the final sums: without both, LLVM's SLP vectoriser packs (num_c, den_c)
+/// pairs, which costs shuffles and scalar multiplies per term (seen in the AVX2 code: the
+/// loop is then 10 packed operations per block of STRIDE terms).
+///
+/// Always inlined, so that each caller (the baseline build and the AVX2 copy of
+/// [`block_sum_dispatch`]) gets its own code for the same operations in the same order.
+#[inline(always)]
+fn block_sum(blocks: &[Block], mut w: [f64; STRIDE], sp: f64) -> f64 {
     let mut num = [0.0_f64; STRIDE];
     let mut den = [0.0_f64; STRIDE];
-    let len = hi + 1 - lo;
-    let blocks = len / STRIDE;
-    let body = blocks * STRIDE;
-    let rs = &rho[lo..lo + body];
-    if REV {
-        // j = lo.. ↔ k = n − lo, descending: reversed chunks, lanes reversed within.
-        let gs = &g[n + 1 - lo - body..=n - lo];
-        for (gc, rc) in gs.rchunks_exact(STRIDE).zip(rs.chunks_exact(STRIDE)) {
-            let mut gv = [0.0; STRIDE];
-            for (c, v) in gv.iter_mut().enumerate() {
-                *v = gc[STRIDE - 1 - c];
-            }
-            step(&mut num, &mut den, &mut w, &gv, rc, sp);
+    for b in blocks {
+        for c in 0..STRIDE {
+            num[c] += w[c] * b.g[c];
         }
-    } else {
-        let gs = &g[lo..lo + body];
-        for (gc, rc) in gs.chunks_exact(STRIDE).zip(rs.chunks_exact(STRIDE)) {
-            step(&mut num, &mut den, &mut w, gc, rc, sp);
+        for c in 0..STRIDE {
+            den[c] += w[c ^ (STRIDE / 2)];
+        }
+        for (wc, rc) in w.iter_mut().zip(&b.rho) {
+            *wc *= rc * sp;
         }
     }
-    for c in 0..len - body {
-        let v = gp(lo + body + c);
-        num[c] += w[c] * v;
-        den[c] += w[c];
-    }
+    let (num, den) = std::hint::black_box((num, den));
     let (mut tn, mut td) = (0.0, 0.0);
     for c in 0..STRIDE {
         tn += num[c];
@@ -255,28 +319,32 @@ fn lanes<const REV: bool>(g: &[f64], rho: &[f64], n: usize, s: f64, lo: usize, h
     tn / td
 }
 
-/// One block of the lanes: num += w·G, den += w, w ← w·ρ·s^STRIDE, as three separate passes
-/// over the lanes. `den` adds the weights in pair-swapped order (c ^ 1; only the total Σ den
-/// is used): this keeps LLVM's SLP vectoriser from packing (num_c, den_c) pairs, which costs
-/// a shuffle and a scalar multiply per term (−12 % instructions, measured with callgrind).
-#[inline(always)]
-fn step(
-    num: &mut [f64; STRIDE],
-    den: &mut [f64; STRIDE],
-    w: &mut [f64; STRIDE],
-    gc: &[f64],
-    rc: &[f64],
-    sp: f64,
-) {
-    let gc: &[f64; STRIDE] = gc.try_into().expect("chunk of STRIDE");
-    let rc: &[f64; STRIDE] = rc.try_into().expect("chunk of STRIDE");
-    for c in 0..STRIDE {
-        num[c] += w[c] * gc[c];
-    }
-    for c in 0..STRIDE {
-        den[c] += w[c ^ 1];
-    }
-    for c in 0..STRIDE {
-        w[c] *= rc[c] * sp;
-    }
+/// [`block_sum`] compiled for the baseline target (SSE2 on x86-64).
+fn block_sum_baseline(blocks: &[Block], w: [f64; STRIDE], sp: f64) -> f64 {
+    block_sum(blocks, w, sp)
 }
+
+/// [`block_sum`] on the widest instruction set detected at run time: an AVX2 copy on x86-64
+/// CPUs that have it (std caches the CPUID result; the check is one relaxed atomic load), the
+/// baseline build otherwise. Both copies perform the same IEEE operations in the same order
+/// per lane (Rust never contracts a·b + c into an FMA), so the results are bit-identical.
+#[allow(unsafe_code)] // the one exception in the crate; see the module doc
+#[inline]
+fn block_sum_dispatch(blocks: &[Block], w: [f64; STRIDE], sp: f64) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(blocks: &[Block], w: [f64; STRIDE], sp: f64) -> f64 {
+            block_sum(blocks, w, sp)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: `avx2` only requires the AVX2 target feature, which was detected on
+            // this CPU at run time just above; it has no other precondition.
+            return unsafe { avx2(blocks, w, sp) };
+        }
+    }
+    block_sum_baseline(blocks, w, sp)
+}
+
+#[cfg(test)]
+mod tests;

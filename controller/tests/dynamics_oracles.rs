@@ -2,7 +2,7 @@
 
 use bks_controller::dynamics::*;
 use bks_controller::robot::presets::{planar2, puma560, PUMA560_QN};
-use bks_controller::{Data, Error, Friction, Model};
+use bks_controller::{Data, Error, Friction, LinkParams, Model};
 use proptest::prelude::*;
 
 /// Relative tolerance for identities that hold exactly in real arithmetic and are evaluated by
@@ -234,4 +234,93 @@ fn model_file_round_trips_and_bad_parameters_are_rejected() {
         Model::from_toml_str("name = 'a'\nlink = []"),
         Err(Error::InvalidParameter { .. })
     ));
+}
+
+/// A random standard-DH chain: every twist either a snapped one (0, ±π/2, which the kernels
+/// apply as permutations) or an arbitrary angle (the general rotation), arbitrary a, d,
+/// offsets, COMs and (diagonally dominant, hence PSD) inertia tensors with products.
+fn arb_chain(n: usize) -> impl Strategy<Value = Model> {
+    use std::f64::consts::FRAC_PI_2;
+    let twist = prop_oneof![
+        Just(0.0),
+        Just(FRAC_PI_2),
+        Just(-FRAC_PI_2),
+        -3.1..3.1f64,
+        -3.1..3.1f64,
+    ];
+    let link = (
+        twist,
+        (-0.6..0.6f64, -0.6..0.6f64, -3.0..3.0f64),
+        (0.1..6.0f64, prop::array::uniform3(-0.3..0.3f64)),
+        (
+            prop::array::uniform3(0.02..0.6f64),
+            prop::array::uniform3(-0.006..0.006f64),
+        ),
+        0.0..0.5f64,
+    );
+    prop::collection::vec(link, n).prop_map(|ls| {
+        let params: Vec<LinkParams> = ls
+            .into_iter()
+            .map(
+                |(alpha, (a, d, offset), (mass, com), (inertia, products), jm)| LinkParams {
+                    d,
+                    a,
+                    alpha,
+                    offset,
+                    mass,
+                    com,
+                    inertia,
+                    products,
+                    jm,
+                    gear: 1.0,
+                    viscous: 0.0,
+                    coulomb: [0.0, 0.0],
+                    qlim: None,
+                },
+            )
+            .collect();
+        Model::new("random", &params, [0.0, 0.0, -9.81], Friction::OFF).unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Random chains (general and snapped twists): CRBA columns = RNEA unit accelerations and
+    /// forward ∘ inverse = identity.
+    #[test]
+    fn random_chain_crba_equals_rnea_columns(
+        m in arb_chain(6),
+        (q, qd, qdd) in arb_state(6),
+    ) {
+        let n = 6;
+        let mut d = Data::new(&m);
+        let mm = mat(&m, &mut d, &q);
+        let zero = vec![0.0; n];
+        let mut b = vec![0.0; n];
+        rnea(&m, &mut d, &q, &zero, &zero, &mut b).unwrap();
+        let s = scale(&mm).max(scale(&b));
+        for j in 0..n {
+            let mut e = vec![0.0; n];
+            e[j] = 1.0;
+            let mut t = vec![0.0; n];
+            rnea(&m, &mut d, &q, &zero, &e, &mut t).unwrap();
+            for i in 0..n {
+                prop_assert!((t[i] - b[i] - mm[i * n + j]).abs() <= IDENTITY_RTOL * s,
+                    "M[{i}][{j}] = {} vs RNEA {}", mm[i * n + j], t[i] - b[i]);
+            }
+        }
+        let mut tau = vec![0.0; n];
+        rnea(&m, &mut d, &q, &qd, &qdd, &mut tau).unwrap();
+        let mut back = vec![0.0; n];
+        forward_dynamics(&m, &mut d, &q, &qd, &tau, &mut back).unwrap();
+        // Backward error (independent of M's conditioning): RNEA(q, q̇, FD(q, q̇, τ)) = τ.
+        let mut again = vec![0.0; n];
+        rnea(&m, &mut d, &q, &qd, &back, &mut again).unwrap();
+        let st = scale(&tau).max(scale(&mm) * scale(&back));
+        for i in 0..n {
+            prop_assert!((again[i] - tau[i]).abs() <= IDENTITY_RTOL * st,
+                "τ[{i}] = {} vs {}", again[i], tau[i]);
+        }
+    }
 }

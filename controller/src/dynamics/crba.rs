@@ -5,7 +5,7 @@
 
 use super::rnea::check_data;
 use crate::error::{check_len, check_vec};
-use crate::robot::dh::{dh_origin, dh_rotation, rot_mul};
+use crate::robot::dh::{dh_origin, dh_rotation, rx_mul, rz_mul, Sym3};
 use crate::robot::model::LinkK;
 use crate::robot::{Data, Model, MAX_DOF};
 use crate::Error;
@@ -90,142 +90,84 @@ fn crba_from_rotations(model: &Model, data: &mut Data) {
     }
 }
 
-/// Symmetric 3×3 matrix (six entries).
-#[derive(Clone, Copy)]
-struct Sym3 {
-    xx: f64,
-    yy: f64,
-    zz: f64,
-    xy: f64,
-    xz: f64,
-    yz: f64,
-}
-
-impl Sym3 {
-    #[inline(always)]
-    fn from_matrix(m: &Matrix3<f64>) -> Self {
-        Sym3 {
-            xx: m[(0, 0)],
-            yy: m[(1, 1)],
-            zz: m[(2, 2)],
-            xy: m[(0, 1)],
-            xz: m[(0, 2)],
-            yz: m[(1, 2)],
-        }
-    }
-
-    #[inline(always)]
-    fn add(&mut self, o: &Sym3) {
-        self.xx += o.xx;
-        self.yy += o.yy;
-        self.zz += o.zz;
-        self.xy += o.xy;
-        self.xz += o.xz;
-        self.yz += o.yz;
-    }
-}
-
-/// Moves a composite inertia (m, h = Σm r, J about the origin) of link i's subtree from frame i
-/// to frame i−1: shift of origin by p*_i (r' = r + p*),
-/// h' = h + m p*, J' = J + (p*·(h + h'))E − h p*ᵀ − p* h'ᵀ (symmetric: the parallel-axis
-/// theorem with first moment), then the rotation R_i = Rz(θ)Rx(α): h'' = R h',
-/// J'' = Rz(Rx J' Rxᵀ)Rzᵀ as two plane rotations.
+/// Moves a composite inertia (m, h = Σm r, J about the origin) of the links k+1..n from the
+/// joint frame (k+1)′ to the joint frame k′ (see [`crba_from_trig`]): the rotation
+/// Rx(α_k)Rz(θ_{k+1}) (h ← R h, J ← R J Rᵀ), then the shift of origin by p̃_k = [a_k, 0, d_k]
+/// (r ← r + p̃): h′ = h + m p̃, J′ = J + (p̃·(h + h′))E − h p̃ᵀ − p̃ h′ᵀ (the parallel-axis
+/// theorem with first moment, symmetric), written out with p̃_y = 0.
 #[inline(always)]
-fn inertia_to_parent(l: &LinkK, st: f64, ct: f64, m: f64, h: &mut Vector3<f64>, j: &mut Sym3) {
-    let p = l.pstar;
-    let hn = *h + p * m;
-    let dd = p.dot(&(*h + hn));
-    let s = Sym3 {
-        xx: j.xx + dd - p.x * (h.x + hn.x),
-        yy: j.yy + dd - p.y * (h.y + hn.y),
-        zz: j.zz + dd - p.z * (h.z + hn.z),
-        xy: j.xy - (h.x * p.y + p.x * hn.y),
-        xz: j.xz - (h.x * p.z + p.x * hn.z),
-        yz: j.yz - (h.y * p.z + p.y * hn.z),
-    };
-    // Rx(α): rows y' = ca y − sa z, z' = sa y + ca z
-    let (sa, ca) = (l.sa, l.ca);
-    let (sa2, ca2, sca) = (sa * sa, ca * ca, sa * ca);
-    let r = Sym3 {
-        xx: s.xx,
-        yy: ca2 * s.yy - 2.0 * sca * s.yz + sa2 * s.zz,
-        zz: sa2 * s.yy + 2.0 * sca * s.yz + ca2 * s.zz,
-        xy: ca * s.xy - sa * s.xz,
-        xz: sa * s.xy + ca * s.xz,
-        yz: sca * (s.yy - s.zz) + (ca2 - sa2) * s.yz,
-    };
-    // Rz(θ): rows x' = ct x − st y, y' = st x + ct y
-    let (st2, ct2, sct) = (st * st, ct * ct, st * ct);
+fn composite_to_parent(l: &LinkK, st: f64, ct: f64, m: f64, h: &mut Vector3<f64>, j: &mut Sym3) {
+    let h2 = rx_mul(l.kind, l.sa, l.ca, &rz_mul(st, ct, h));
+    let r = j.rz_congruence(st, ct).rx_congruence(l.kind, l.sa, l.ca);
+    let (a, d) = (l.a, l.d);
+    let h3 = Vector3::new(h2.x + m * a, h2.y, h2.z + m * d);
+    let (sx, sz) = (h2.x + h3.x, h2.z + h3.z);
+    let dd = a * sx + d * sz;
     *j = Sym3 {
-        xx: ct2 * r.xx - 2.0 * sct * r.xy + st2 * r.yy,
-        yy: st2 * r.xx + 2.0 * sct * r.xy + ct2 * r.yy,
-        zz: r.zz,
-        xy: sct * (r.xx - r.yy) + (ct2 - st2) * r.xy,
-        xz: ct * r.xz - st * r.yz,
-        yz: st * r.xz + ct * r.yz,
+        xx: r.xx + d * sz,
+        yy: r.yy + dd,
+        zz: r.zz + a * sx,
+        xy: r.xy - a * h3.y,
+        xz: r.xz - (h2.x * d + a * h3.z),
+        yz: r.yz - d * h2.y,
     };
-    *h = rot_mul(st, ct, sa, ca, &hn);
+    *h = h3;
 }
 
 /// Fills `data.mm` (both triangles) with M(q), armature included, from sin θ_i, cos θ_i in
 /// `data.st`, `data.ct` (left there by RNEA at the same q, or by [`crba_unchecked`]).
 ///
-/// Featherstone's CRBA in link frames. Joint i's motion subspace in frame i (about its origin)
-/// is S_i = (a_i; l_i), a_i = Rᵢᵀz₀ = [0, sin α, cos α], l_i = a_i × p*_i = [0, a cos α,
-/// −a sin α] (constant per link). Backward over i: the composite inertia (m, h, J) of links
-/// i..n in frame i gives the spatial force F = I_iᶜS_i = (n, f), n = J a + h × l,
-/// f = m l − h × a; M_ii = a·n + l·f; then F is carried to frames j = i−1, …, 1 by
-/// n ← R_{j+1}(n + p*_{j+1} × f), f ← R_{j+1} f, M_ji = a_j·n + l_j·f; finally the
-/// composite is moved to frame i−1 ([`inertia_to_parent`]) and link i−1's own inertia added.
+/// Featherstone's CRBA in **joint frames**: frame i′ is frame i−1 turned by Rz(θ_i), so its
+/// z axis is joint i's axis and its origin (origin i−1) lies on it; the joint's motion
+/// subspace there is S = (z; 0), and each link's inertia (m_i, h_i, J_i about origin i−1) is a
+/// model constant ([`LinkK::hj`], [`LinkK::jj`]). Frame (k+1)′ is reached from frame k′ by
+/// the twist Rx(α_k), the translation p̃_k = [a_k, 0, d_k] and Rz(θ_{k+1}). Backward over i:
+/// the composite (m, h, J) of links i..n in frame i′ gives the spatial force
+/// F = Iᶜ S = (n, f) = (J z, z × h), so M_ii = J_zz; F is carried to frames k′ = (i−1)′, …, 1′
+/// by n ← R n + p̃_k × R f, f ← R f with R = Rx(α_k)Rz(θ_{k+1}), and M_ki = n_z; then the
+/// composite is moved to frame (i−1)′ ([`composite_to_parent`]) and link i−1 added. θ_1 never
+/// enters (M does not depend on q_1), and a snapped twist ([`crate::robot::dh::AlphaKind`]) costs no arithmetic.
 #[inline]
 pub(crate) fn crba_from_trig(model: &Model, data: &mut Data) {
     let links = model.k();
     let n = links.len().min(MAX_DOF);
     let links = &links[..n];
+    let (st, ct, mm) = (&data.st, &data.ct, &mut data.mm);
     let mut mc = 0.0;
     let mut hc = Vector3::<f64>::zeros();
-    let mut jc = Sym3 {
-        xx: 0.0,
-        yy: 0.0,
-        zz: 0.0,
-        xy: 0.0,
-        xz: 0.0,
-        yz: 0.0,
-    };
+    let mut jc = Sym3::ZERO;
     for i in (0..n).rev() {
         let l = &links[i];
-        mc += l.mass;
-        hc += l.h;
-        jc.add(&Sym3::from_matrix(&l.jo));
-        let (sa, ca) = (l.sa, l.ca);
-        let lv = l.lin;
-        // J a with a = [0, sa, ca]
-        let ja = Vector3::new(
-            jc.xy * sa + jc.xz * ca,
-            jc.yy * sa + jc.yz * ca,
-            jc.yz * sa + jc.zz * ca,
-        );
-        let a = Vector3::new(0.0, sa, ca);
-        let mut nv = ja + hc.cross(&lv);
-        let mut fv = lv * mc - hc.cross(&a);
-        data.mm[i][i] = sa * nv.y + ca * nv.z + lv.y * fv.y + lv.z * fv.z + l.armature;
-        for j in (0..i).rev() {
-            let c = &links[j + 1];
-            let (st, ct) = (data.st[j + 1], data.ct[j + 1]);
-            let nm = nv + c.pstar.cross(&fv);
-            nv = rot_mul(st, ct, c.sa, c.ca, &nm);
-            fv = rot_mul(st, ct, c.sa, c.ca, &fv);
-            let lj = &links[j];
-            let v = lj.sa * nv.y + lj.ca * nv.z + lj.lin.y * fv.y + lj.lin.z * fv.z;
-            data.mm[j][i] = v;
-            data.mm[i][j] = v;
+        if i + 1 < n {
+            composite_to_parent(l, st[i + 1], ct[i + 1], mc, &mut hc, &mut jc);
         }
-        if i > 0 {
-            inertia_to_parent(l, data.st[i], data.ct[i], mc, &mut hc, &mut jc);
+        mc += l.mass;
+        hc += l.hj;
+        jc.add(&l.jj);
+        mm[i][i] = jc.zz + l.armature;
+        let mut nv = Vector3::new(jc.xz, jc.yz, jc.zz);
+        let mut fv = Vector3::new(-hc.y, hc.x, 0.0);
+        for k in (0..i).rev() {
+            let c = &links[k];
+            let (s, co) = (st[k + 1], ct[k + 1]);
+            let f2 = rx_mul(c.kind, c.sa, c.ca, &rz_mul(s, co, &fv));
+            let n2 = rx_mul(c.kind, c.sa, c.ca, &rz_mul(s, co, &nv));
+            // p̃ × f with p̃ = [a, 0, d]
+            nv = Vector3::new(
+                n2.x - c.d * f2.y,
+                n2.y + c.d * f2.x - c.a * f2.z,
+                n2.z + c.a * f2.y,
+            );
+            fv = f2;
+            mm[k][i] = nv.z;
+        }
+    }
+    for i in 0..n {
+        for k in 0..i {
+            mm[i][k] = mm[k][i];
         }
     }
 }
-
 /// Fills `data.st`, `data.ct` with sin θ_i, cos θ_i at q and `data.mm` with M(q) (armature
 /// included) by [`crba_from_trig`]. Inputs assumed validated.
 #[inline]
@@ -285,4 +227,32 @@ pub fn energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> Result<(
     let g = model.gravity_vec();
     let v: f64 = (0..n).map(|i| -g.dot(&data.h[i])).sum();
     Ok((0.5 * t, v))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::dh::AlphaKind;
+    use crate::robot::presets::{puma560, PUMA560_QN};
+
+    /// The snapped twists (signed permutations) give exactly the numbers of the general plane
+    /// rotation with the same sin α, cos α — the specialisation is an optimisation, not an
+    /// approximation.
+    #[test]
+    fn snapped_twists_equal_the_general_rotation_exactly() {
+        let m = puma560();
+        assert!(m.k().iter().all(|l| l.kind != AlphaKind::General));
+        let g = m.with_general_twists();
+        let (mut d1, mut d2) = (Data::new(&m), Data::new(&g));
+        for t in 0..50 {
+            let q: Vec<f64> = PUMA560_QN
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v + (0.37 * (t * 6 + i) as f64).sin() * 2.5)
+                .collect();
+            crba_unchecked(&m, &mut d1, &q);
+            crba_unchecked(&g, &mut d2, &q);
+            assert_eq!(d1.mm, d2.mm, "q = {q:?}");
+        }
+    }
 }

@@ -96,3 +96,154 @@ pub(crate) fn rot_tr_mul(st: f64, ct: f64, sa: f64, ca: f64, v: &Vector3<f64>) -
     let y = ct * v.y - st * v.x;
     Vector3::new(x, ca * y + sa * v.z, ca * v.z - sa * y)
 }
+
+/// How the kernels apply the constant DH twist rotation Rx(α) of a link (SPEC §4 standard
+/// DH). A twist within [`ALPHA_SNAP`] rad of 0 or ±π/2 — the case of almost every industrial
+/// arm, PUMA 560 included — is stored with exact sin/cos (0/1, ±1/0), and the kernels apply it
+/// as a signed permutation instead of four multiplications. Because the general formula with
+/// those exact values gives the same numbers (x·0 + y·1 = y), the specialisation changes no
+/// result; the snap itself moves cos α by ≤ 1e-15 (cos(fl(π/2)) = 6.1e-17).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum AlphaKind {
+    /// α = 0: Rx = identity.
+    Zero,
+    /// α = +π/2: (x, y, z) ↦ (x, −z, y).
+    PlusHalfPi,
+    /// α = −π/2: (x, y, z) ↦ (x, z, −y).
+    MinusHalfPi,
+    /// Any other twist: the full plane rotation.
+    General,
+}
+
+/// Largest distance (rad) from 0 or ±π/2 at which a twist is snapped to that value.
+pub(crate) const ALPHA_SNAP: f64 = 1e-15;
+
+/// sin α, cos α and the [`AlphaKind`] of a twist (snapped within [`ALPHA_SNAP`]).
+pub(crate) fn twist(alpha: f64) -> (f64, f64, AlphaKind) {
+    use std::f64::consts::FRAC_PI_2;
+    if alpha.abs() <= ALPHA_SNAP {
+        (0.0, 1.0, AlphaKind::Zero)
+    } else if (alpha - FRAC_PI_2).abs() <= ALPHA_SNAP {
+        (1.0, 0.0, AlphaKind::PlusHalfPi)
+    } else if (alpha + FRAC_PI_2).abs() <= ALPHA_SNAP {
+        (-1.0, 0.0, AlphaKind::MinusHalfPi)
+    } else {
+        let (sa, ca) = alpha.sin_cos();
+        (sa, ca, AlphaKind::General)
+    }
+}
+
+/// Rx(α) v for a link's twist (y' = cos α y − sin α z, z' = sin α y + cos α z).
+#[inline(always)]
+pub(crate) fn rx_mul(kind: AlphaKind, sa: f64, ca: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    match kind {
+        AlphaKind::Zero => *v,
+        AlphaKind::PlusHalfPi => Vector3::new(v.x, -v.z, v.y),
+        AlphaKind::MinusHalfPi => Vector3::new(v.x, v.z, -v.y),
+        AlphaKind::General => Vector3::new(v.x, ca * v.y - sa * v.z, sa * v.y + ca * v.z),
+    }
+}
+
+/// Rz(θ) v (x' = cos θ x − sin θ y, y' = sin θ x + cos θ y).
+#[inline(always)]
+pub(crate) fn rz_mul(st: f64, ct: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(ct * v.x - st * v.y, st * v.x + ct * v.y, v.z)
+}
+
+/// Symmetric 3×3 matrix (six entries), for inertia tensors in the kernels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Sym3 {
+    pub xx: f64,
+    pub yy: f64,
+    pub zz: f64,
+    pub xy: f64,
+    pub xz: f64,
+    pub yz: f64,
+}
+
+impl Sym3 {
+    /// The zero matrix.
+    pub const ZERO: Sym3 = Sym3 {
+        xx: 0.0,
+        yy: 0.0,
+        zz: 0.0,
+        xy: 0.0,
+        xz: 0.0,
+        yz: 0.0,
+    };
+
+    /// The upper triangle of `m` (assumed symmetric).
+    #[inline(always)]
+    pub fn from_matrix(m: &Matrix3<f64>) -> Self {
+        Sym3 {
+            xx: m[(0, 0)],
+            yy: m[(1, 1)],
+            zz: m[(2, 2)],
+            xy: m[(0, 1)],
+            xz: m[(0, 2)],
+            yz: m[(1, 2)],
+        }
+    }
+
+    /// self += o.
+    #[inline(always)]
+    pub fn add(&mut self, o: &Sym3) {
+        self.xx += o.xx;
+        self.yy += o.yy;
+        self.zz += o.zz;
+        self.xy += o.xy;
+        self.xz += o.xz;
+        self.yz += o.yz;
+    }
+
+    /// Rz(θ) S Rz(θ)ᵀ.
+    #[inline(always)]
+    pub fn rz_congruence(&self, st: f64, ct: f64) -> Sym3 {
+        let (st2, ct2, sct) = (st * st, ct * ct, st * ct);
+        let r = self;
+        Sym3 {
+            xx: ct2 * r.xx - 2.0 * sct * r.xy + st2 * r.yy,
+            yy: st2 * r.xx + 2.0 * sct * r.xy + ct2 * r.yy,
+            zz: r.zz,
+            xy: sct * (r.xx - r.yy) + (ct2 - st2) * r.xy,
+            xz: ct * r.xz - st * r.yz,
+            yz: st * r.xz + ct * r.yz,
+        }
+    }
+
+    /// Rx(α) S Rx(α)ᵀ for a link's twist (a signed permutation for the snapped kinds).
+    #[inline(always)]
+    pub fn rx_congruence(&self, kind: AlphaKind, sa: f64, ca: f64) -> Sym3 {
+        let s = self;
+        match kind {
+            AlphaKind::Zero => *s,
+            AlphaKind::PlusHalfPi => Sym3 {
+                xx: s.xx,
+                yy: s.zz,
+                zz: s.yy,
+                xy: -s.xz,
+                xz: s.xy,
+                yz: -s.yz,
+            },
+            AlphaKind::MinusHalfPi => Sym3 {
+                xx: s.xx,
+                yy: s.zz,
+                zz: s.yy,
+                xy: s.xz,
+                xz: -s.xy,
+                yz: -s.yz,
+            },
+            AlphaKind::General => {
+                let (sa2, ca2, sca) = (sa * sa, ca * ca, sa * ca);
+                Sym3 {
+                    xx: s.xx,
+                    yy: ca2 * s.yy - 2.0 * sca * s.yz + sa2 * s.zz,
+                    zz: sa2 * s.yy + 2.0 * sca * s.yz + ca2 * s.zz,
+                    xy: ca * s.xy - sa * s.xz,
+                    xz: sa * s.xy + ca * s.xz,
+                    yz: sca * (s.yy - s.zz) + (ca2 - sa2) * s.yz,
+                }
+            }
+        }
+    }
+}

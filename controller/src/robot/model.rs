@@ -1,6 +1,6 @@
 //! The immutable robot [`Model`] (DESIGN §4: Model/Data split, validated at construction).
 
-use super::dh::LinkParams;
+use super::dh::{rx_mul, twist, AlphaKind, LinkParams, Sym3};
 use crate::Error;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -64,6 +64,14 @@ pub(crate) struct LinkK {
     /// Linear part of joint i's motion subspace at the origin of frame i, in frame i:
     /// a × p* = [0, a cos α, −a sin α] with axis a = Rᵢᵀz₀ = [0, sin α, cos α].
     pub lin: Vector3<f64>,
+    /// How Rx(α) is applied ([`AlphaKind`]; `sa`, `ca` are exact for the snapped kinds).
+    pub kind: AlphaKind,
+    /// First moment m·r of the link about origin i−1 in the joint frame i′ (frame i−1 turned
+    /// by Rz(θ_i): z along joint i's axis), r = [a, 0, d] + Rx(α)c — constant, since frame i′
+    /// moves with link i.
+    pub hj: Vector3<f64>,
+    /// Rotational inertia about origin i−1 in frame i′: Rx I_c Rxᵀ + m(|r|²E − r rᵀ).
+    pub jj: Sym3,
 }
 
 /// An immutable serial-chain robot model: standard-DH revolute links with masses, centres of
@@ -170,9 +178,20 @@ impl Model {
                     ">= 0 (PSD)",
                 ));
             }
-            let (sa, ca) = p.alpha.sin_cos();
+            let (sa, ca, kind) = twist(p.alpha);
             let g = p.gear.abs();
             let com = Vector3::from(p.com);
+            let r = Vector3::new(p.a, 0.0, p.d) + rx_mul(kind, sa, ca, &com);
+            let mut jj = Sym3::from_matrix(&inertia).rx_congruence(kind, sa, ca);
+            let rr = r.dot(&r);
+            jj.add(&Sym3 {
+                xx: p.mass * (rr - r.x * r.x),
+                yy: p.mass * (rr - r.y * r.y),
+                zz: p.mass * (rr - r.z * r.z),
+                xy: -p.mass * r.x * r.y,
+                xz: -p.mass * r.x * r.z,
+                yz: -p.mass * r.y * r.z,
+            });
             links.push(LinkK {
                 sa,
                 ca,
@@ -193,6 +212,9 @@ impl Model {
                     + (Matrix3::from_diagonal_element(com.dot(&com)) - com * com.transpose())
                         * p.mass,
                 lin: Vector3::new(0.0, p.a * ca, -p.a * sa),
+                kind,
+                hj: r * p.mass,
+                jj,
             });
         }
         Ok(Model {
@@ -265,6 +287,17 @@ impl Model {
             }
         }
         Model::new(&self.name, &params, self.gravity.into(), self.friction)
+    }
+
+    /// A copy whose links all use the general twist rotation (same sin α, cos α values), to
+    /// test that the snapped [`AlphaKind`]s change no result.
+    #[cfg(test)]
+    pub(crate) fn with_general_twists(&self) -> Model {
+        let mut m = self.clone();
+        for l in m.links.iter_mut() {
+            l.kind = AlphaKind::General;
+        }
+        m
     }
 
     #[inline(always)]

@@ -100,9 +100,18 @@ fn rnea_core<const TRIG: bool>(
         let qdi = qd[i];
         // w × z0 q̇ = [w_y, −w_x, 0] q̇
         let wd_in = wd + Vector3::new(w.y * qdi, -w.x * qdi, qdd[i]);
-        wd = rot_tr_mul(st, ct, l.sa, l.ca, &wd_in);
-        w = rot_tr_mul(st, ct, l.sa, l.ca, &Vector3::new(w.x, w.y, w.z + qdi));
-        vd = wd.cross(&l.pstar) + w.cross(&w.cross(&l.pstar)) + rot_tr_mul(st, ct, l.sa, l.ca, &vd);
+        wd = rot_tr_mul(l.kind, st, ct, l.sa, l.ca, &wd_in);
+        w = rot_tr_mul(
+            l.kind,
+            st,
+            ct,
+            l.sa,
+            l.ca,
+            &Vector3::new(w.x, w.y, w.z + qdi),
+        );
+        vd = wd.cross(&l.pstar)
+            + w.cross(&w.cross(&l.pstar))
+            + rot_tr_mul(l.kind, st, ct, l.sa, l.ca, &vd);
         // F = m(ω̇ × c + ω × (ω × c) + v̇) with h = m c
         data.fm[i] = if l.mass == 0.0 {
             Vector3::zeros()
@@ -123,8 +132,8 @@ fn rnea_core<const TRIG: bool>(
             let c = &links[i + 1];
             let (st, ct) = (data.st[i + 1], data.ct[i + 1]);
             (
-                rot_mul(st, ct, c.sa, c.ca, &f),
-                rot_mul(st, ct, c.sa, c.ca, &nn),
+                rot_mul(c.kind, st, ct, c.sa, c.ca, &f),
+                rot_mul(c.kind, st, ct, c.sa, c.ca, &nn),
             )
         } else {
             (Vector3::zeros(), Vector3::zeros())

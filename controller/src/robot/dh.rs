@@ -81,20 +81,38 @@ pub(crate) fn dh_origin(st: f64, ct: f64, a: f64, d: f64) -> Vector3<f64> {
 }
 
 /// R·v for R = Rz(θ)·Rx(α) (A_i's rotation, frame i → frame i−1) without forming R:
-/// Rx(α) then Rz(θ), 8 multiplications.
+/// Rx(α) then Rz(θ) — 8 multiplications, 4 for a snapped twist ([`AlphaKind`]).
 #[inline(always)]
-pub(crate) fn rot_mul(st: f64, ct: f64, sa: f64, ca: f64, v: &Vector3<f64>) -> Vector3<f64> {
-    let y = ca * v.y - sa * v.z;
-    let z = sa * v.y + ca * v.z;
-    Vector3::new(ct * v.x - st * y, st * v.x + ct * y, z)
+pub(crate) fn rot_mul(
+    kind: AlphaKind,
+    st: f64,
+    ct: f64,
+    sa: f64,
+    ca: f64,
+    v: &Vector3<f64>,
+) -> Vector3<f64> {
+    rz_mul(st, ct, &rx_mul(kind, sa, ca, v))
 }
 
-/// Rᵀ·v for R = Rz(θ)·Rx(α) (frame i−1 → frame i): Rz(θ)ᵀ then Rx(α)ᵀ, 8 multiplications.
+/// Rᵀ·v for R = Rz(θ)·Rx(α) (frame i−1 → frame i): Rz(θ)ᵀ then Rx(α)ᵀ — 8 multiplications,
+/// 4 for a snapped twist.
 #[inline(always)]
-pub(crate) fn rot_tr_mul(st: f64, ct: f64, sa: f64, ca: f64, v: &Vector3<f64>) -> Vector3<f64> {
+pub(crate) fn rot_tr_mul(
+    kind: AlphaKind,
+    st: f64,
+    ct: f64,
+    sa: f64,
+    ca: f64,
+    v: &Vector3<f64>,
+) -> Vector3<f64> {
     let x = ct * v.x + st * v.y;
     let y = ct * v.y - st * v.x;
-    Vector3::new(x, ca * y + sa * v.z, ca * v.z - sa * y)
+    match kind {
+        AlphaKind::Zero => Vector3::new(x, y, v.z),
+        AlphaKind::PlusHalfPi => Vector3::new(x, v.z, -y),
+        AlphaKind::MinusHalfPi => Vector3::new(x, -v.z, y),
+        AlphaKind::General => Vector3::new(x, ca * y + sa * v.z, ca * v.z - sa * y),
+    }
 }
 
 /// How the kernels apply the constant DH twist rotation Rx(α) of a link (SPEC §4 standard

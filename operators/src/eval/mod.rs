@@ -157,7 +157,7 @@ impl BernsteinEval {
     pub(crate) fn eval(&self, x: f64) -> f64 {
         match &self.kind {
             Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
-            Kind::Window { fwd, rev } => windowed(&self.g, fwd, rev, x, block_sum_dispatch),
+            Kind::Window { fwd, rev } => windowed_fast(&self.g, fwd, rev, x),
         }
     }
 
@@ -283,6 +283,13 @@ fn windowed(
     }
     let blocks = if mirrored { rev } else { fwd };
     sum(&blocks[lo / STRIDE..=hi / STRIDE], w, sp)
+}
+
+/// [`windowed`] with the dispatched block loop. Kept out of line so that the Horner path of
+/// `eval` (n ≤ [`HORNER_MAX`]) stays a small leaf at the call site.
+#[inline(never)]
+fn windowed_fast(g: &[f64], fwd: &[Block], rev: &[Block], x: f64) -> f64 {
+    windowed(g, fwd, rev, x, block_sum_dispatch)
 }
 
 /// Σ w_j G'_j / Σ w_j over whole blocks: per block num += w·G', den += w, w ← w·ρ·s^STRIDE,

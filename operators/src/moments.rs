@@ -7,9 +7,9 @@
 //!     Stirling numbers of the second kind, Σ_j β_j P(j) is a closed polynomial in x. This gives
 //!     the SPEC formulas for KS (e0..e3, and e4), α-BK (e1, e2, and beyond), λ-BK (e1 with the
 //!     boundary terms x^{n+1}, (1−x)^{n+1}), Bernstein and Stancu–Pólya–Schurer. BKS uses the
-//!     SPEC's Σ_j b_{j,n}(x) G_j[e_k] with F_j[e_k] = Δ_{j,k}/((k+1)N^k). q-BK has closed forms
-//!     for k ≤ 2 (derived from Σ p_k [k]_q = [n]x, Σ p_k [k]_q² = [n]²x² + [n]x(1−x)); k = 3, 4
-//!     report `None`.
+//!     SPEC's Σ_j b_{j,n}(x) G_j[e_k] with F_j[e_k] = Δ_{j,k}/((k+1)N^k). q-BK: the q-cell
+//!     mean of t^k is a polynomial in [j]_q, and Phillips' q-difference form of the q-Bernstein
+//!     basis gives its power moments in closed form ([`qbk_moment`]), for every k.
 
 use crate::basis::{bernstein, binom};
 use crate::error::{check_x, Result};
@@ -172,8 +172,8 @@ fn ks_poly(k: u32, a: f64, big_n: f64) -> Poly {
     p_scale(&p, 1.0 / ((k + 1) as f64 * big_n.powi(k as i32)))
 }
 
-/// (b) K(e_k; x) in closed form (see the module docs). `Ok(None)` where no closed form is
-/// implemented (q-BK, k ≥ 3).
+/// (b) K(e_k; x) in closed form (see the module docs). `Ok(None)` is reserved for an operator
+/// without a closed form (every operator of SPEC §2 has one for every k).
 pub fn closed_form(op: &Operator, k: u32, x: f64) -> Result<Option<f64>> {
     check_x(x)?;
     if k == 0 {
@@ -288,18 +288,89 @@ pub fn closed_form(op: &Operator, k: u32, x: f64) -> Result<Option<f64>> {
             }
             Some(s)
         }
-        OperatorSpec::QBk { n, q } => {
-            let (nq, n1) = (q_int(*n, *q), q_int(n + 1, *q));
-            match k {
-                1 => Some(((1.0 + q) * nq * x + 1.0) / (2.0 * n1)),
-                2 => Some(
-                    ((1.0 + q + q * q) * (nq * nq * x * x + nq * x * (1.0 - x))
-                        + (1.0 + 2.0 * q) * nq * x
-                        + 1.0)
-                        / (3.0 * n1 * n1),
-                ),
-                _ => None,
+        OperatorSpec::QBk { n, q } => Some(qbk_moment(*n, *q, k, x)),
+    })
+}
+
+/// q-BK closed form of K(e_m; x) (SPEC §2.2 item 3, §2.3), for any m.
+///
+/// The ordinary mean of t^m over the q-cell [u, v] = [[j]/[n+1], [j+1]/[n+1]] is
+/// Σ_{i=0}^{m} v^i u^{m−i}/(m+1), and with [j+1] = 1 + q[j] it is the polynomial
+/// P_m(K) = Σ_{i=0}^{m} (1 + qK)^i K^{m−i} / ((m+1)[n+1]^m) in K = [j]_q. The power moments of
+/// the q-Bernstein basis p_{n,j}(q; x) = [n j]_q x^j Π_{s<n−j}(1 − q^s x) follow from Phillips'
+/// expansion Σ_j f_j p_{n,j}(q; x) = Σ_r [n r]_q Δ_q^r f_0 x^r with
+/// Δ_q^r f_0 = q^{r(r−1)/2} [r]_q! f[y_0, …, y_r] on the nodes y_j = [j]_q; for f(y) = y^d the
+/// divided difference is the complete homogeneous symmetric polynomial h_{d−r}(y_0, …, y_r), so
+/// T_d(x) = Σ_j p_{n,j}(q; x) [j]_q^d = Σ_{r=0}^{min(d,n)} q^{r(r−1)/2} [n][n−1]…[n−r+1]
+/// h_{d−r}([0], …, [r]) x^r, and K(e_m; x) = Σ_d c_d T_d(x) with P_m(K) = Σ_d c_d K^d.
+/// For q = 1 this is the BK closed form. Every term is ≥ 0 for x ∈ [0, 1], q ∈ (0, 1]: no
+/// cancellation.
+pub fn qbk_moment(n: usize, q: f64, m: u32, x: f64) -> f64 {
+    let m = m as usize;
+    let qi = |k: usize| q_int(k, q);
+    // c_d: coefficients of P_m(K) in K.
+    let mut c = vec![0.0; m + 1];
+    for i in 0..=m {
+        for l in 0..=i {
+            c[m - i + l] += binom(i as i64, l as i64) * q.powi(l as i32);
+        }
+    }
+    let scale = 1.0 / ((m + 1) as f64 * qi(n + 1).powi(m as i32));
+    // h[d][r] = h_d([0], …, [r]) for d ≤ m, r ≤ m: h_0 = 1, h_d(y_0) = 0 (y_0 = 0),
+    // h_d(y_0..y_r) = h_d(y_0..y_{r−1}) + y_r h_{d−1}(y_0..y_r).
+    let mut h = vec![vec![0.0; m + 1]; m + 1];
+    for r in 0..=m {
+        h[0][r] = 1.0;
+    }
+    for d in 1..=m {
+        for r in 1..=m {
+            h[d][r] = h[d][r - 1] + qi(r) * h[d - 1][r];
+        }
+    }
+    let mut total = 0.0;
+    for (d, cd) in c.iter().enumerate() {
+        let mut t = 0.0;
+        let mut falling = 1.0; // [n][n−1]…[n−r+1]
+        for r in 0..=d.min(n) {
+            if r > 0 {
+                falling *= qi(n - r + 1);
+            }
+            let qpow = q.powi((r * r.saturating_sub(1) / 2) as i32);
+            t += qpow * falling * h[d - r][r] * x.powi(r as i32);
+        }
+        total += cd * t;
+    }
+    total * scale
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// q-BK closed forms k = 0..4 = the operator applied to e_k (exact q-cell means), over a
+    /// grid of n, q and x; and q = 1 gives the BK closed form.
+    #[test]
+    fn qbk_closed_forms_match_applied_moments() {
+        for n in [1_usize, 2, 3, 5, 6, 11, 40] {
+            for q in [0.05, 0.3, 0.6, 0.9, 0.999, 1.0] {
+                let op = Operator::new(OperatorSpec::QBk { n, q }).unwrap();
+                let bk = Operator::new(OperatorSpec::Bk { n }).unwrap();
+                for i in 0..=20 {
+                    let x = i as f64 / 20.0;
+                    for k in 0..=MAX_K {
+                        let a = applied(&op, k, x).unwrap();
+                        let c = closed_form(&op, k, x).unwrap().unwrap();
+                        assert!(
+                            (a - c).abs() <= 1e-13,
+                            "n={n} q={q} x={x} k={k}: {a} vs {c}"
+                        );
+                        if q == 1.0 {
+                            let b = closed_form(&bk, k, x).unwrap().unwrap();
+                            assert!((b - c).abs() <= 1e-13, "q = 1 vs BK: {b} vs {c}");
+                        }
+                    }
+                }
             }
         }
-    })
+    }
 }

@@ -146,7 +146,15 @@ fn moments_json_keys_and_values() {
     ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert!(v["closed_form"][0][4].is_null());
+    // q-BK has closed forms for every k (Phillips' q-difference form); they match the applied
+    // moments (k = 0..4).
+    for k in 0..5 {
+        let (a, c) = (
+            v["applied"][0][k].as_f64().unwrap(),
+            v["closed_form"][0][k].as_f64().unwrap(),
+        );
+        assert!((a - c).abs() <= 1e-13, "k = {k}: applied {a} closed {c}");
+    }
 }
 
 #[test]

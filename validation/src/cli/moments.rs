@@ -5,8 +5,8 @@
 //! bks moments --operator OP --n N [params] --x LIST [--json]
 //! ```
 //! Parameters as for `bks approx`. JSON keys: operator, n, params, x, k (= [0..4]),
-//! applied and closed_form (one row of five per x; `null` where no closed form exists: q-bk
-//! k = 3, 4), central_moment_2 {applied, closed_form}.
+//! applied and closed_form (one row of five per x; `null` would mark a missing closed form —
+//! every operator has them for k = 0..4), central_moment_2 {applied, closed_form}.
 
 use super::approx::{flag_error, params_json, parse_x, OperatorArgs};
 use super::common::print_json;

@@ -28,8 +28,8 @@
 //!   once mirrored, (G_{n−j}, ρ_j), for x > ½ (32 bytes per coefficient in all, zero-padded
 //!   past j = n). Either orientation is therefore one forward stream with no in-register
 //!   reversal, and the hot loop has no division, no branch, no bounds check and no tail. At
-//!   n = 10⁶ the window is ≈ 6900 terms ≈ 110 kB per point, read from L3: the loop is
-//!   bandwidth-bound there, compute-bound when the tables fit in L2.
+//!   n = 10⁶ the window averages ≈ 6900 terms ≈ 110 kB per point (x uniform), read from L3:
+//!   the loop is bandwidth-bound there, compute-bound when the touched tables fit in L2.
 //!
 //!   **Run-time dispatch (the crate's one `unsafe`).** On x86-64 the block loop also exists as
 //!   an AVX2 copy (the same always-inlined code compiled with `#[target_feature(enable =
@@ -266,10 +266,10 @@ fn windowed(
     let mirrored = x > 0.5;
     let y = if mirrored { 1.0 - x } else { x }; // exact (Sterbenz)
     let s = y / (1.0 - y);
-    let (lo, hi) = window(n, y); // lo ≡ 0 (mod STRIDE)
-                                 // Lane c starts at j = lo + c with the exact-ratio prefix weight (w_lo = 1); weights
-                                 // past k = n are 0 (the factor n − j vanishes), so the zero padding of the last block
-                                 // contributes nothing.
+    // lo ≡ 0 (mod STRIDE). Lane c starts at j = lo + c with the exact-ratio prefix weight
+    // (w_lo = 1); weights past k = n are 0 (the factor n − j vanishes), so the zero padding
+    // of the last block adds 0.
+    let (lo, hi) = window(n, y);
     let mut w = [0.0_f64; STRIDE];
     let mut acc = 1.0_f64;
     for (c, wc) in w.iter_mut().enumerate() {

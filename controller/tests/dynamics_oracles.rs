@@ -25,6 +25,32 @@ fn arb_state(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> 
     )
 }
 
+/// Column j of M(q) (CRBA) = RNEA(q, 0, e_j) − RNEA(q, 0, 0) for a frictionless model.
+fn crba_columns_equal_rnea(m: &Model, q: &[f64]) -> Result<(), TestCaseError> {
+    let n = m.dof();
+    let mut d = Data::new(m);
+    let mm = mat(m, &mut d, q);
+    let zero = vec![0.0; n];
+    let mut b = vec![0.0; n];
+    rnea(m, &mut d, q, &zero, &zero, &mut b).unwrap();
+    let s = scale(&mm).max(scale(&b));
+    for j in 0..n {
+        let mut e = vec![0.0; n];
+        e[j] = 1.0;
+        let mut t = vec![0.0; n];
+        rnea(m, &mut d, q, &zero, &e, &mut t).unwrap();
+        for i in 0..n {
+            prop_assert!(
+                (t[i] - b[i] - mm[i * n + j]).abs() <= IDENTITY_RTOL * s,
+                "M[{i}][{j}] = {} vs RNEA {}",
+                mm[i * n + j],
+                t[i] - b[i]
+            );
+        }
+    }
+    Ok(())
+}
+
 fn mat(model: &Model, data: &mut Data, q: &[f64]) -> Vec<f64> {
     let n = model.dof();
     let mut m = vec![0.0; n * n];
@@ -63,23 +89,7 @@ proptest! {
     /// Column j of M(q) = RNEA(q, 0, e_j) − RNEA(q, 0, 0) with friction off.
     #[test]
     fn mass_matrix_columns_equal_rnea_unit_accelerations((q, _qd, _qdd) in arb_state(6)) {
-        let m = puma560().with_friction(Friction::OFF);
-        let mut d = Data::new(&m);
-        let n = 6;
-        let mm = mat(&m, &mut d, &q);
-        let zero = vec![0.0; n];
-        let mut b = vec![0.0; n];
-        rnea(&m, &mut d, &q, &zero, &zero, &mut b).unwrap();
-        let s = scale(&mm);
-        for j in 0..n {
-            let mut e = vec![0.0; n];
-            e[j] = 1.0;
-            let mut t = vec![0.0; n];
-            rnea(&m, &mut d, &q, &zero, &e, &mut t).unwrap();
-            for i in 0..n {
-                prop_assert!((t[i] - b[i] - mm[i * n + j]).abs() <= IDENTITY_RTOL * s.max(scale(&b)));
-            }
-        }
+        crba_columns_equal_rnea(&puma560().with_friction(Friction::OFF), &q)?;
     }
 
     /// forward ∘ inverse = identity: FD(q, q̇, RNEA(q, q̇, q̈)) = q̈.
@@ -294,22 +304,9 @@ proptest! {
         (q, qd, qdd) in arb_state(6),
     ) {
         let n = 6;
+        crba_columns_equal_rnea(&m, &q)?;
         let mut d = Data::new(&m);
         let mm = mat(&m, &mut d, &q);
-        let zero = vec![0.0; n];
-        let mut b = vec![0.0; n];
-        rnea(&m, &mut d, &q, &zero, &zero, &mut b).unwrap();
-        let s = scale(&mm).max(scale(&b));
-        for j in 0..n {
-            let mut e = vec![0.0; n];
-            e[j] = 1.0;
-            let mut t = vec![0.0; n];
-            rnea(&m, &mut d, &q, &zero, &e, &mut t).unwrap();
-            for i in 0..n {
-                prop_assert!((t[i] - b[i] - mm[i * n + j]).abs() <= IDENTITY_RTOL * s,
-                    "M[{i}][{j}] = {} vs RNEA {}", mm[i * n + j], t[i] - b[i]);
-            }
-        }
         let mut tau = vec![0.0; n];
         rnea(&m, &mut d, &q, &qd, &qdd, &mut tau).unwrap();
         let mut back = vec![0.0; n];

@@ -98,10 +98,27 @@ enum Kind {
     /// Scaled coefficients C(n,k)G_k, zero-padded to `m` (a multiple of [`LANES`]), forward
     /// then reversed: `c[..m]` for x ≤ ½, `c[m..]` for x > ½.
     Horner { c: Vec<f64>, m: usize },
-    /// The window data in [`Block`]s of [`STRIDE`] indices j = STRIDE·b + c, zero-padded past
-    /// j = n: `fwd` holds (G_j, ρ_j) for x ≤ ½, `rev` the mirrored (G_{n−j}, ρ_j) for x > ½, so
-    /// either orientation is one forward stream.
-    Window { fwd: Vec<Block>, rev: Vec<Block> },
+    /// The windowed sum's tables.
+    Window(Window),
+}
+
+/// The window data in [`Block`]s of [`STRIDE`] indices j = STRIDE·b + c, zero-padded past
+/// j = n: `fwd` holds (G_j, ρ_j) for x ≤ ½, `rev` the mirrored (G_{n−j}, ρ_j) for x > ½, so
+/// either orientation is one forward stream.
+#[derive(Debug, Clone, PartialEq)]
+struct Window {
+    fwd: Vec<Block>,
+    rev: Vec<Block>,
+}
+
+impl Window {
+    /// The windowed sum with the dispatched block loop (n > [`HORNER_MAX`]), G = `g`. Kept out
+    /// of line (one call, three arguments) so that `BernsteinEval::eval` stays small enough to
+    /// be inlined into its callers' loops on the Horner path.
+    #[inline(never)]
+    fn eval(&self, g: &[f64], x: f64) -> f64 {
+        windowed(g, &self.fwd, &self.rev, x, block_sum_dispatch)
+    }
 }
 
 /// [`STRIDE`] consecutive coefficients and their lane ratios
@@ -142,7 +159,7 @@ impl BernsteinEval {
                 rev[b].g[c] = g[n - j];
                 rev[b].rho[c] = r;
             }
-            Kind::Window { fwd, rev }
+            Kind::Window(Window { fwd, rev })
         };
         Self { g, kind }
     }
@@ -157,7 +174,7 @@ impl BernsteinEval {
     pub(crate) fn eval(&self, x: f64) -> f64 {
         match &self.kind {
             Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
-            Kind::Window { fwd, rev } => windowed_fast(&self.g, fwd, rev, x),
+            Kind::Window(win) => win.eval(&self.g, x),
         }
     }
 
@@ -167,7 +184,7 @@ impl BernsteinEval {
     pub(crate) fn eval_baseline(&self, x: f64) -> f64 {
         match &self.kind {
             Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
-            Kind::Window { fwd, rev } => windowed(&self.g, fwd, rev, x, block_sum_baseline),
+            Kind::Window(win) => windowed(&self.g, &win.fwd, &win.rev, x, block_sum_baseline),
         }
     }
 }
@@ -283,13 +300,6 @@ fn windowed(
     }
     let blocks = if mirrored { rev } else { fwd };
     sum(&blocks[lo / STRIDE..=hi / STRIDE], w, sp)
-}
-
-/// [`windowed`] with the dispatched block loop. Kept out of line so that the Horner path of
-/// `eval` (n ≤ [`HORNER_MAX`]) stays a small leaf at the call site.
-#[inline(never)]
-fn windowed_fast(g: &[f64], fwd: &[Block], rev: &[Block], x: f64) -> f64 {
-    windowed(g, fwd, rev, x, block_sum_dispatch)
 }
 
 /// Σ w_j G'_j / Σ w_j over whole blocks: per block num += w·G', den += w, w ← w·ρ·s^STRIDE,

@@ -1,24 +1,8 @@
 //! `bks dynamics` end to end (DESIGN §3 contract): JSON keys, SPEC §4 golden values, forward ∘
 //! inverse, model files, and exit status 2 with one stderr line on bad input.
 
-use std::process::Command;
-
-fn bks(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_bks"))
-        .args(args)
-        .output()
-        .expect("run bks")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = bks(args);
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
+mod common;
+use common::{json, run as bks};
 
 fn vec_of(v: &serde_json::Value) -> Vec<f64> {
     v.as_array()

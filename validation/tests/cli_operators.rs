@@ -1,34 +1,10 @@
 //! `bks approx` / `bks moments` through the binary (DESIGN §3): JSON keys, golden values, and
 //! the exit-2 one-line contract for every bad input of issue 2.
 
-use std::process::Command;
-
-fn bks(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_bks"))
-        .args(args)
-        .output()
-        .expect("run bks");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::{assert_exit2 as assert_bad, run_text as bks};
 
 /// Exit 2, nothing on stdout, exactly one non-empty line on stderr containing `needle`.
-fn assert_bad(args: &[&str], needle: &str) {
-    let (code, out, err) = bks(args);
-    assert_eq!(code, 2, "args {args:?}: stderr {err}");
-    assert!(out.is_empty(), "args {args:?}: stdout {out}");
-    let lines: Vec<&str> = err.lines().filter(|l| !l.trim().is_empty()).collect();
-    assert_eq!(lines.len(), 1, "args {args:?}: stderr {err}");
-    assert!(
-        lines[0].contains(needle),
-        "args {args:?}: `{}` lacks `{needle}`",
-        lines[0]
-    );
-}
-
 fn tmp_file(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("bks-cli-operators-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -1,14 +1,8 @@
 //! `bks simulate` contract (DESIGN §3): JSON keys and per-joint lengths; bad input exits 2 with
 //! one line on stderr naming the flag; nothing on stdout then.
 
-use std::process::{Command, Output};
-
-fn bks(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bks"))
-        .args(args)
-        .output()
-        .expect("run bks")
-}
+mod common;
+use common::{assert_exit2, run as bks};
 
 #[test]
 fn json_has_the_contract_keys_with_one_value_per_joint() {
@@ -128,15 +122,6 @@ fn window_metrics_appear_when_the_run_covers_the_window() {
         .unwrap()
         .contains("window_rms_error"));
     std::fs::remove_dir_all(&dir).ok();
-}
-
-fn assert_exit2(args: &[&str], needle: &str) {
-    let out = bks(args);
-    assert_eq!(out.status.code(), Some(2), "{args:?}");
-    assert!(out.stdout.is_empty(), "{args:?}: stdout not empty");
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: `{err}` lacks `{needle}`");
 }
 
 #[test]

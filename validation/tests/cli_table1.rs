@@ -1,31 +1,8 @@
 //! `bks table1` command-line contract (DESIGN §3): one JSON object with rows (operator, n,
 //! params, max_abs_error), exit status 2 with one stderr line on bad input, nothing written.
 
-use serde_json::Value;
-use std::process::Command;
-
-fn bks(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_bks"))
-        .args(args)
-        .output()
-        .expect("run bks");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(args: &[&str]) -> Value {
-    let (code, out, err) = bks(args);
-    assert_eq!(code, 0, "stderr: {err}");
-    assert_eq!(
-        out.trim().lines().count(),
-        1,
-        "exactly one JSON line: {out}"
-    );
-    serde_json::from_str(out.trim()).expect("valid JSON")
-}
+mod common;
+use common::{json, run_text as bks};
 
 #[test]
 fn json_rows_have_the_contract_keys_and_closed_form_values() {

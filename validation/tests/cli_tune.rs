@@ -1,34 +1,19 @@
 //! `bks tune` end to end (DESIGN §3 contract): the golden row as JSON, the readable table, and
 //! exit status 2 with one line on stderr (naming the flag) for every bad input.
 
-use std::process::{Command, Output};
+mod common;
+use common::json_ok as json_of;
 
-fn bks(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_bks"))
-        .arg("tune")
-        .args(args)
-        .output()
-        .expect("run bks")
+/// `bks tune args…`.
+fn bks(args: &[&str]) -> std::process::Output {
+    let mut all = vec!["tune"];
+    all.extend_from_slice(args);
+    common::run(&all)
 }
 
 /// Golden values are printed with 12–16 significant digits; JSON round-trips f64 exactly, so the
 /// only error is the library's rounding (≤ 8ε relative for gains, ≲ 1e-15 for poles).
 const GOLDEN_TOL: f64 = 1e-12;
-
-fn json_of(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout.clone()).unwrap();
-    assert_eq!(
-        text.lines().count(),
-        1,
-        "exactly one JSON object on one line: {text}"
-    );
-    serde_json::from_str(&text).unwrap()
-}
 
 fn num(v: &serde_json::Value, key: &str) -> f64 {
     v[key]

@@ -31,6 +31,7 @@ pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {
         }
     }
     let mut buf = [0.0f64; JURY_MAX_DEGREE + 1];
+    let mut next = [0.0f64; JURY_MAX_DEGREE + 1];
     buf[..n].copy_from_slice(coeffs);
     let mut len = n;
     while len > 1 {
@@ -39,17 +40,18 @@ pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {
             return Ok(false);
         }
         // q_k = c₀·c_k − c_n·c_{n−k}, k = 0..n−1 (the z⁻¹ drops the vanishing last term).
-        let mut next = [0.0f64; JURY_MAX_DEGREE + 1];
+        let mut scale = 0.0f64;
         for k in 0..len - 1 {
             next[k] = lead * buf[k] - last * buf[len - 1 - k];
+            scale = scale.max(next[k].abs());
         }
         // Normalise to avoid overflow/underflow through the recursion (does not change roots).
-        let scale = next[..len - 1].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if scale == 0.0 || !scale.is_finite() {
             return Ok(false);
         }
+        let inv = 1.0 / scale;
         for k in 0..len - 1 {
-            buf[k] = next[k] / scale;
+            buf[k] = next[k] * inv;
         }
         len -= 1;
     }

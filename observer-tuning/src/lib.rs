@@ -7,6 +7,7 @@
 //! | [`gains`] | [`Gains`] from s ∈ (0, 1) or from λ > 0, K = [α, β/T, 2γ/T²] | (49), (51), (52) |
 //! | [`s_lambda`] | s ↔ λ, stable for every λ > 0; the paper's Cardano form as reference | (50), (53) |
 //! | [`poles`] | closed form, eigenvalues of (I−KH)F, roots of the corrected (54) | (54) |
+//! | [`eigen3`] | allocation-free 3×3 real Schur (Francis QR) kernel for the eigenvalue route | |
 //! | [`jury`] | Jury's test for any (α, β, γ); the stability region 0 < s < 1 | |
 //! | [`transfer`] | θ̂/θ (55), ω̂/θ, â/θ, filtered and predicted; 1 − G_θ = s²(z−1)³/D | (55) |
 //! | [`riccati`] | the steady-state Kalman gain of the constant-acceleration model = K | (50) |
@@ -30,8 +31,10 @@
 //! Every input is validated at construction and rejected with a typed [`Error`]; nothing panics
 //! on bad input and nothing is clamped.
 
+#![deny(missing_docs)]
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+pub mod eigen3;
 pub mod error;
 pub mod gains;
 pub mod jury;
@@ -47,8 +50,9 @@ pub use gains::Gains;
 pub use jury::{jury_stable, jury_stable_gains, s_is_stable, STABLE_S_INTERVAL};
 pub use observer::AbgObserver;
 pub use poles::{
-    characteristic_polynomial, characteristic_polynomial_54, closed_form_poles, cubic_roots,
-    eigenvalue_poles, polynomial_poles, transition_matrix, verify_poles, PoleVerification, C64,
+    balanced_transition_matrix, characteristic_polynomial, characteristic_polynomial_54,
+    closed_form_poles, cubic_roots, eigenvalue_poles, eigenvalue_poles_nalgebra, polynomial_poles,
+    transition_matrix, verify_poles, PoleVerification, C64,
 };
 pub use riccati::{kalman_gain_for_tracking_index, steady_state_kalman_gain, KalmanSteadyState};
 pub use s_lambda::{

@@ -1,6 +1,7 @@
 //! Poles of the observer, three independent ways (SPEC §3): the closed form in s, the eigenvalues
 //! of (I − KH)F (nalgebra), and the roots of the corrected characteristic polynomial (54).
 
+use crate::eigen3::eigenvalues_3x3;
 use crate::error::{Error, Result};
 use crate::gains::Gains;
 use crate::jury::jury_stable;
@@ -91,28 +92,61 @@ pub fn transition_matrix(k: [f64; 3], dt: f64) -> Matrix3<f64> {
     (Matrix3::identity() - kh) * f
 }
 
-/// Poles as the eigenvalues of (I − KH)F (nalgebra's real Schur form). The matrix is first
-/// balanced by the diagonal similarity D⁻¹AD, D = diag(1, 1/T, 2/T²) — i.e. written in the
-/// state [θ, Tω, T²a/2] — which leaves the eigenvalues unchanged and keeps ‖A‖ ~ 1 so the
-/// Schur backward error ε‖A‖ does not scale with 1/T².
+/// The balanced observer matrix B = D⁻¹·(I − KH)F·D, D = diag(1, 1/T, 2/T²): the matrix of
+/// (I − KH)F in the dimensionless state [θ, Tω, T²a/2] (SPEC §3, crate docs), built from the
+/// physical [`transition_matrix`] by the diagonal similarity. It has the same eigenvalues, and
+/// ‖B‖ ~ 1 whatever T, so an eigenvalue backward error ε‖B‖ does not scale with 1/T².
+pub fn balanced_transition_matrix(k: [f64; 3], dt: f64) -> Matrix3<f64> {
+    let a = transition_matrix(k, dt);
+    let d = [1.0, 1.0 / dt, 2.0 / (dt * dt)];
+    Matrix3::from_fn(|i, j| a[(i, j)] * d[j] / d[i])
+}
+
+/// Poles as the eigenvalues of (I − KH)F (SPEC §3), the route [`verify_poles`] uses: the
+/// dedicated 3×3 real Schur kernel [`crate::eigen3::eigenvalues_3x3`] on the
+/// [`balanced_transition_matrix`]. nalgebra's `Schur` ([`eigenvalue_poles_nalgebra`]) is the
+/// fallback should the kernel not converge (never observed) and the oracle in the tests.
 pub fn eigenvalue_poles(gains: &Gains) -> [C64; 3] {
     eigenvalues_balanced(gains.gain(), gains.dt())
 }
 
 /// [`eigenvalue_poles`] for an arbitrary gain vector K (physical units) and period T.
 pub fn eigenvalues_balanced(k: [f64; 3], dt: f64) -> [C64; 3] {
-    let a = transition_matrix(k, dt);
-    let d = [1.0, 1.0 / dt, 2.0 / (dt * dt)];
-    let b = Matrix3::from_fn(|i, j| a[(i, j)] * d[j] / d[i]);
+    let b = balanced_transition_matrix(k, dt);
+    eigenvalues_3x3(&b).unwrap_or_else(|| nalgebra_eigenvalues(&b))
+}
+
+/// Poles as the eigenvalues of (I − KH)F (SPEC §3) by nalgebra's general real Schur
+/// decomposition (`Matrix3::complex_eigenvalues`) of the [`balanced_transition_matrix`]: the
+/// reference route, independent of [`crate::eigen3`]; ≈ 1.4–4 µs per call against the kernel's
+/// ≈ 0.1–0.2 µs (benches/benches/tuning.rs).
+pub fn eigenvalue_poles_nalgebra(gains: &Gains) -> [C64; 3] {
+    eigenvalues_balanced_nalgebra(gains.gain(), gains.dt())
+}
+
+/// [`eigenvalue_poles_nalgebra`] for an arbitrary gain vector K (physical units) and period T.
+pub fn eigenvalues_balanced_nalgebra(k: [f64; 3], dt: f64) -> [C64; 3] {
+    nalgebra_eigenvalues(&balanced_transition_matrix(k, dt))
+}
+
+fn nalgebra_eigenvalues(b: &Matrix3<f64>) -> [C64; 3] {
     let e = b.complex_eigenvalues();
     [e[0], e[1], e[2]]
 }
 
-/// Roots of a real cubic c₀z³ + c₁z² + c₂z + c₃ (descending powers, c₀ ≠ 0), independent of
-/// any eigenvalue routine: one real root by safeguarded Newton inside the Cauchy bound, synthetic
-/// deflation, the quadratic by the cancellation-free formula, then one complex Newton polish of
-/// each deflated root on the original cubic. Errors: [`Error::DegeneratePolynomial`],
-/// [`Error::NonFinite`].
+/// Roots of a real cubic c₀z³ + c₁z² + c₂z + c₃ (descending powers, c₀ ≠ 0), the "roots of
+/// (54)" route of SPEC §3, independent of any eigenvalue routine and of the closed-form poles:
+///
+/// 1. one real root of the monic cubic: a start from the general cubic formula on the depressed
+///    cubic w³ + Pw + Q (z = w − c₁/(3c₀); Cardano for one real root, Viète's cosine for three),
+///    then Newton on the original coefficients until the step stops contracting; accepted if its
+///    residual is within 16ε·Σ|cᵢ||z|ⁱ (Horner's rounding level), else — or if the start is not
+///    finite — the safeguarded Newton–bisection inside the Cauchy bound is used instead;
+/// 2. synthetic deflation and the quadratic by the cancellation-free formula;
+/// 3. one complex Newton polish of each deflated root on the original cubic (kept only if it
+///    lowers the residual).
+///
+/// Errors: [`Error::DegeneratePolynomial`] (c₀ = 0), [`Error::NonFinite`].
 pub fn cubic_roots(c: &[f64; 4]) -> Result<[C64; 3]> {
     for &v in c {
         finite("polynomial coefficient", v)?;
@@ -124,6 +158,96 @@ pub fn cubic_roots(c: &[f64; 4]) -> Result<[C64; 3]> {
         });
     }
     let (a, b, d) = (c[1] / c[0], c[2] / c[0], c[3] / c[0]);
+    let r = real_root_polished(a, b, d).unwrap_or_else(|| real_root_bracketed(a, b, d));
+    // z³ + a z² + b z + d = (z − r)(z² + q1 z + q2)
+    let q1 = a + r;
+    let q2 = b + r * q1;
+    let disc = q1 * q1 - 4.0 * q2;
+    let mut pair = if disc >= 0.0 {
+        let big = -(q1 + q1.signum() * disc.sqrt()) / 2.0;
+        let small = if big != 0.0 { q2 / big } else { 0.0 };
+        [C64::new(big, 0.0), C64::new(small, 0.0)]
+    } else {
+        let im = (-disc).sqrt() / 2.0;
+        [C64::new(-q1 / 2.0, im), C64::new(-q1 / 2.0, -im)]
+    };
+    for z in pair.iter_mut() {
+        let pz = ((*z + a) * *z + b) * *z + d;
+        let dpz = (*z * 3.0 + 2.0 * a) * *z + b;
+        if dpz.norm_sqr() > 0.0 {
+            let step = pz / dpz;
+            // Accept the polish only if it reduces the residual (it can not near a double root).
+            let w = *z - step;
+            let pw = ((w + a) * w + b) * w + d;
+            if pw.norm_sqr() < pz.norm_sqr() {
+                *z = w;
+            }
+        }
+    }
+    Ok([C64::new(r, 0.0), pair[0], pair[1]])
+}
+
+/// Newton steps [`cubic_roots`] allows after its closed-formula start.
+const CUBIC_POLISH_STEPS: usize = 8;
+
+/// A real root of z³ + az² + bz + d: the general cubic formula as a start, Newton polish on the
+/// original coefficients, accepted only at Horner's rounding level (see [`cubic_roots`]).
+fn real_root_polished(a: f64, b: f64, d: f64) -> Option<f64> {
+    let p = |x: f64| ((x + a) * x + b) * x + d;
+    let dp = |x: f64| (3.0 * x + 2.0 * a) * x + b;
+    // Depressed cubic w³ + P w + Q = 0, z = w − a/3.
+    let sh = a / 3.0;
+    let pp = b - a * sh;
+    let qq = (2.0 * sh * sh - b) * sh + d;
+    let (hq, tp) = (0.5 * qq, pp / 3.0);
+    let disc = hq * hq + tp * tp * tp;
+    let w = if disc > 0.0 {
+        // One real root: Cardano with the larger-magnitude cube root first (no cancellation).
+        let u = (hq.abs() + disc.sqrt()).cbrt();
+        let w = if u != 0.0 { u - tp / u } else { 0.0 };
+        if qq > 0.0 {
+            -w
+        } else {
+            w
+        }
+    } else {
+        // Three real roots (P ≤ 0): Viète, the largest one.
+        let m = (-tp).sqrt();
+        let cos3 = if m > 0.0 {
+            (-hq / (m * m * m)).clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
+        2.0 * m * (cos3.acos() / 3.0).cos()
+    };
+    let mut x = w - sh;
+    if !x.is_finite() {
+        return None;
+    }
+    let mut last = f64::INFINITY;
+    for _ in 0..CUBIC_POLISH_STEPS {
+        let fx = p(x);
+        let d1 = dp(x);
+        if fx == 0.0 || d1 == 0.0 {
+            break;
+        }
+        let step = fx / d1;
+        if step.abs().partial_cmp(&last) != Some(std::cmp::Ordering::Less) {
+            break; // no longer contracting: the rounding level is reached
+        }
+        x -= step;
+        last = step.abs();
+        if last <= f64::EPSILON * x.abs() {
+            break;
+        }
+    }
+    let scale = ((x.abs() + a.abs()) * x.abs() + b.abs()) * x.abs() + d.abs();
+    (p(x).abs() <= 16.0 * f64::EPSILON * scale).then_some(x)
+}
+
+/// A real root of z³ + az² + bz + d by Newton safeguarded with bisection inside the Cauchy bound
+/// 1 + max(|a|, |b|, |d|): always converges, linearly at worst (the fallback of [`cubic_roots`]).
+fn real_root_bracketed(a: f64, b: f64, d: f64) -> f64 {
     let p = |x: f64| ((x + a) * x + b) * x + d;
     let dp = |x: f64| (3.0 * x + 2.0 * a) * x + b;
     let bound = 1.0 + a.abs().max(b.abs()).max(d.abs());
@@ -161,33 +285,7 @@ pub fn cubic_roots(c: &[f64; 4]) -> Result<[C64; 3]> {
             x = mid;
         }
     }
-    let r = x;
-    // z³ + a z² + b z + d = (z − r)(z² + q1 z + q2)
-    let q1 = a + r;
-    let q2 = b + r * q1;
-    let disc = q1 * q1 - 4.0 * q2;
-    let mut pair = if disc >= 0.0 {
-        let big = -(q1 + q1.signum() * disc.sqrt()) / 2.0;
-        let small = if big != 0.0 { q2 / big } else { 0.0 };
-        [C64::new(big, 0.0), C64::new(small, 0.0)]
-    } else {
-        let im = (-disc).sqrt() / 2.0;
-        [C64::new(-q1 / 2.0, im), C64::new(-q1 / 2.0, -im)]
-    };
-    for z in pair.iter_mut() {
-        let pz = ((*z + a) * *z + b) * *z + d;
-        let dpz = (*z * 3.0 + 2.0 * a) * *z + b;
-        if dpz.norm() > 0.0 {
-            let step = pz / dpz;
-            // Accept the polish only if it reduces the residual (it can not near a double root).
-            let w = *z - step;
-            let pw = ((w + a) * w + b) * w + d;
-            if pw.norm() < pz.norm() {
-                *z = w;
-            }
-        }
-    }
-    Ok([C64::new(r, 0.0), pair[0], pair[1]])
+    x
 }
 
 /// Poles as roots of the corrected (54), R(z) for the gains' s.
@@ -200,12 +298,22 @@ pub fn polynomial_poles(gains: &Gains) -> [C64; 3] {
 /// Largest distance between two sets of three poles, matched greedily (each pole of `a` to the
 /// nearest unused pole of `b`).
 pub fn max_pole_distance(a: &[C64; 3], b: &[C64; 3]) -> f64 {
+    // Squared distances (no hypot); if a square overflows or underflows, redo with hypot.
+    let worst2 = matched_worst(a, b, |z| z.norm_sqr());
+    if worst2.is_finite() && (worst2 > 1e-290 || worst2 == 0.0) {
+        worst2.sqrt()
+    } else {
+        matched_worst(a, b, |z| z.norm())
+    }
+}
+
+fn matched_worst(a: &[C64; 3], b: &[C64; 3], dist: impl Fn(C64) -> f64) -> f64 {
     let mut used = [false; 3];
     let mut worst = 0.0f64;
     for za in a {
         let mut best = (f64::INFINITY, 0usize);
         for (j, zb) in b.iter().enumerate() {
-            let d = (za - zb).norm();
+            let d = dist(za - zb);
             if !used[j] && d < best.0 {
                 best = (d, j);
             }
@@ -241,7 +349,12 @@ pub fn verify_poles(gains: &Gains) -> PoleVerification {
     let disc = max_pole_distance(&closed, &eig)
         .max(max_pole_distance(&closed, &roots))
         .max(max_pole_distance(&eig, &roots));
-    let radius = closed.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    // |z| ≤ 1 here (s ∈ (0,1)), so squaring cannot overflow.
+    let radius = closed
+        .iter()
+        .map(|z| z.norm_sqr())
+        .fold(0.0, f64::max)
+        .sqrt();
     let poly = characteristic_polynomial(gains.alpha(), gains.beta(), gains.gamma())
         .unwrap_or([1.0, 0.0, 0.0, 0.0]);
     PoleVerification {

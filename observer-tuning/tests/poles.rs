@@ -102,6 +102,29 @@ fn cubic_roots_of_known_polynomials() {
     assert!(cubic_roots(&[1.0, f64::NAN, 2.0, 3.0]).is_err());
 }
 
+#[test]
+fn cubic_roots_clustered_and_extreme() {
+    // Triple root: (z − 1)³. A coefficient perturbation of ~16ε·Σ|cᵢ| (Σ|cᵢ| = 8, Horner's
+    // rounding level) moves a triple root by its cube root.
+    let r = cubic_roots(&[1.0, -3.0, 3.0, -1.0]).unwrap();
+    let tol = 2.0 * (16.0 * f64::EPSILON * 8.0).cbrt();
+    assert!(
+        max_pole_distance(&r, &[C64::new(1.0, 0.0); 3]) <= tol,
+        "{r:?}"
+    );
+    // Three real roots through Viète's start: (z − 1)(z − 2)(z − 3) = z³ − 6z² + 11z − 6.
+    let r = cubic_roots(&[1.0, -6.0, 11.0, -6.0]).unwrap();
+    let want = [C64::new(1.0, 0.0), C64::new(2.0, 0.0), C64::new(3.0, 0.0)];
+    assert!(max_pole_distance(&r, &want) <= 1e-14, "{r:?}");
+    // Coefficients whose depressed form overflows: the bracketed fallback finds the real root
+    // z ≈ −1e200. (The deflated pair of such an ill-scaled cubic is not reliable: not tested.)
+    let r = cubic_roots(&[1.0, 1e200, 1.0, 1.0]).unwrap();
+    assert!(
+        (r[0].re + 1e200).abs() <= 4.0 * f64::EPSILON * 1e200,
+        "{r:?}"
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 

@@ -41,9 +41,8 @@
 //!   operations in the same order per lane — Rust never contracts a·b + c into an FMA and no
 //!   `mul_add` is used — so the results are bit-identical (tested on many x at n = 161, 1000,
 //!   10⁵). The per-lane accumulators leave the loop through `std::hint::black_box` and the
-//!   weight sum adds w_{c ⊕ STRIDE/2}: both only steer LLVM's SLP vectoriser away from packing
-//!   (num_c, den_c) pairs (which costs shuffles and scalar multiplies per term), neither
-//!   changes a result.
+//!   weight sum adds w_{c ⊕ STRIDE/2}: both only steer LLVM's code generation (see
+//!   `block_sum`), neither changes a result.
 
 /// Largest degree evaluated by the Horner (Schumaker–Volk) scheme.
 pub const HORNER_MAX: usize = 160;
@@ -304,11 +303,13 @@ fn windowed(
 
 /// Σ w_j G'_j / Σ w_j over whole blocks: per block num += w·G', den += w, w ← w·ρ·s^STRIDE,
 /// as three separate passes over the lanes, then the lanes summed in order c = 0..STRIDE.
-/// `den` adds the weights with the vector halves swapped (c ⊕ STRIDE/2, shuffle-free for 2- and
-/// 4-wide vectors; only the total Σ den is used), and the accumulators pass through
-/// `black_box` before the final sums: without both, LLVM's SLP vectoriser packs (num_c, den_c)
-/// pairs, which costs shuffles and scalar multiplies per term (seen in the AVX2 code: the
-/// loop is then 10 packed operations per block of STRIDE terms).
+/// Two code-generation aids, neither of which changes a result (as read in the disassembly,
+/// rustc 1.95): the accumulators pass through `black_box` before the final sums — without
+/// it LLVM's SLP vectoriser packs (num_c, den_c) pairs to match the two final sums, which
+/// costs shuffles and scalar multiplies per term; with it the AVX2 loop is 10 packed 4-wide
+/// operations per block of STRIDE terms, loads folded in — and `den` adds the weights with
+/// the vector halves swapped (c ⊕ STRIDE/2, shuffle-free for 2- and 4-wide vectors; only the
+/// total Σ den is used), which gives the SSE2 build a loop without spills.
 ///
 /// Always inlined, so that each caller (the baseline build and the AVX2 copy of
 /// [`block_sum_dispatch`]) gets its own code for the same operations in the same order.

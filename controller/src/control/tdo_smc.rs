@@ -128,18 +128,8 @@ impl Controller for TdoSmc {
     fn control(&mut self, x: &ControlInput<'_>, tau: &mut [f64]) -> Result<(), Error> {
         let n = self.n;
         check_input(n, x, tau)?;
-        if self.started {
-            self.abg.step(x.q_measured, &self.u_prev);
-        } else {
-            self.abg.start(x.q_measured, x.qd_d);
-        }
-        let (mut qh, mut vh, mut raw, mut u) = (
-            [0.0; MAX_DOF],
-            [0.0; MAX_DOF],
-            [0.0; MAX_DOF],
-            [0.0; MAX_DOF],
-        );
-        self.abg.states_into(&mut qh, &mut vh, &mut raw);
+        let (qh, vh, _raw) = self.abg.advance(x.q_measured, x.qd_d, &self.u_prev);
+        let mut u = [0.0; MAX_DOF];
         let c = &self.cfg;
         let l = c.l0 + (c.l_inf - c.l0) * (1.0 - (-x.t / c.tau_l).exp());
         let g = 1.0 - (-l * self.dt).exp();

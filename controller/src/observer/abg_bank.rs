@@ -111,6 +111,27 @@ impl AbgBank {
         self.obs[j].residual_acceleration()
     }
 
+    /// One control period of a controller that owns the bank: the first call starts every
+    /// joint at `q_measured` with velocity prior `qd_prior` ([`AbgBank::start`]), later calls
+    /// step with the known input u(k−1) = `known_accel` ([`AbgBank::step`]); returns
+    /// (θ̂, ω̂, residual acceleration) per joint ([`AbgBank::states_into`]).
+    #[inline]
+    pub fn advance(
+        &mut self,
+        q_measured: &[f64],
+        qd_prior: &[f64],
+        known_accel: &[f64],
+    ) -> ([f64; MAX_DOF], [f64; MAX_DOF], [f64; MAX_DOF]) {
+        if self.started {
+            self.step(q_measured, known_accel);
+        } else {
+            self.start(q_measured, qd_prior);
+        }
+        let (mut q, mut qd, mut d) = ([0.0; MAX_DOF], [0.0; MAX_DOF], [0.0; MAX_DOF]);
+        self.states_into(&mut q, &mut qd, &mut d);
+        (q, qd, d)
+    }
+
     /// Writes θ̂, ω̂ and d̂ of all joints into the first n entries of the three slices.
     #[inline]
     pub fn states_into(&self, q: &mut [f64], qd: &mut [f64], d: &mut [f64]) {

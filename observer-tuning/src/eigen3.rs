@@ -39,6 +39,8 @@ const SMLNUM: f64 = f64::MIN_POSITIVE * (3.0 / f64::EPSILON);
 
 /// The three eigenvalues of a real 3×3 matrix (any order; a complex pair as conjugates), computed
 /// by Hessenberg reduction and Francis double-shift QR in registers (module docs). No allocation.
+/// SPEC §3's eigenvalue route applies it to the balanced (I − KH)F
+/// ([`crate::poles::balanced_transition_matrix`]).
 ///
 /// Returns `None` if an entry is not finite or if the iteration has not deflated within
 /// [`MAX_FRANCIS_STEPS`] steps (not observed; callers fall back to nalgebra's `Schur`).
@@ -194,21 +196,26 @@ fn shifts2(a: f64, b: f64, c: f64, d: f64) -> [f64; 4] {
 /// H ← PHP; the bulge h[2][0] is then removed by [`chase`].
 fn francis_step(h: &mut [[f64; 3]; 3], [r1, i1, r2, i2]: [f64; 4]) {
     // dlahqr's cancellation-free form of the first column, without its rescaling by
-    // |h₁₁ − σ₂| + |σ₂ᵢ| + |h₂₁| (unneeded within the scaled range, see `shifts2`; the column is
-    // normalised below before its norm is formed).
+    // |h₁₁ − σ₂| + |σ₂ᵢ| + |h₂₁| (unneeded within the scaled range, see `shifts2`).
     let x = h[1][0] * h[0][1] + (h[0][0] - r1) * (h[0][0] - r2) - i1 * i2;
     let y = h[1][0] * (h[0][0] + h[1][1] - r1 - r2);
     let z = h[1][0] * h[2][1];
-    let m = x.abs().max(y.abs()).max(z.abs());
-    if m == 0.0 || !m.is_finite() {
-        return;
+    // The column's entries are quadratic in H (≲ 2⁵²⁰ within the scaled range), so its squared
+    // norm may leave the exponent range: normalise by the largest entry only then.
+    let mut norm = (x * x + y * y + z * z).sqrt();
+    let (mut x, mut y, mut z) = (x, y, z);
+    if !(norm > 1e-150 && norm < 1e150) {
+        let m = x.abs().max(y.abs()).max(z.abs());
+        if m == 0.0 || !m.is_finite() {
+            return;
+        }
+        let inv = 1.0 / m;
+        if !inv.is_finite() {
+            return;
+        }
+        (x, y, z) = (x * inv, y * inv, z * inv);
+        norm = (x * x + y * y + z * z).sqrt();
     }
-    let inv = 1.0 / m;
-    if !inv.is_finite() {
-        return;
-    }
-    let (x, y, z) = (x * inv, y * inv, z * inv);
-    let norm = (x * x + y * y + z * z).sqrt();
     let alpha = if x >= 0.0 { -norm } else { norm };
     let v = [x - alpha, y, z];
     // vᵀv = 2·norm·(norm + |x|) in exact arithmetic, so 2/vᵀv = 1/(norm·(norm + |x|)).

@@ -1,5 +1,18 @@
 //! Poles of the observer, three independent ways (SPEC §3): the closed form in s, the eigenvalues
-//! of (I − KH)F (nalgebra), and the roots of the corrected characteristic polynomial (54).
+//! of (I − KH)F, and the roots of the corrected characteristic polynomial (54).
+//!
+//! **Which eigenvalue route [`verify_poles`] uses, and why.** The eigenvalues of (I − KH)F come
+//! from [`eigenvalue_poles`]: the crate's allocation-free 3×3 real Schur kernel
+//! ([`crate::eigen3`]: one Givens Hessenberg reduction, Francis double-shift QR, `dlanv2`'s 2×2
+//! formula) on the [`balanced_transition_matrix`]. It has the same normwise backward stability
+//! as nalgebra's general `Schur`, but nalgebra's generic, dynamically-sized path alone took
+//! ≈ 1.7 µs at the design point and ≈ 4 µs at λ = 10⁻⁶ (22 of its iterations), over the 2 µs
+//! budget of issue #3 for the whole design + verification; the kernel takes 4–5 Francis steps
+//! there (≈ 0.5 µs on a lightly loaded machine). nalgebra's route stays public as
+//! [`eigenvalue_poles_nalgebra`] / [`eigenvalues_balanced_nalgebra`]: it is the kernel's fallback
+//! (should the kernel not converge — never observed) and the independent oracle of the tests
+//! (`tests/eigen3.rs`, agreement within a derived bound, ≈ 1e-12 for well-separated poles).
+//! The roots of (54) ([`cubic_roots`]) use neither eigenvalue routine nor the closed form.
 
 use crate::eigen3::eigenvalues_3x3;
 use crate::error::{Error, Result};
@@ -110,7 +123,8 @@ pub fn eigenvalue_poles(gains: &Gains) -> [C64; 3] {
     eigenvalues_balanced(gains.gain(), gains.dt())
 }
 
-/// [`eigenvalue_poles`] for an arbitrary gain vector K (physical units) and period T.
+/// [`eigenvalue_poles`] for an arbitrary gain vector K = [k₁, k₂, k₃] (49) in physical units
+/// and period T > 0 (SPEC §3: Jury's test for general (α, β, γ) is checked against it).
 pub fn eigenvalues_balanced(k: [f64; 3], dt: f64) -> [C64; 3] {
     let b = balanced_transition_matrix(k, dt);
     eigenvalues_3x3(&b).unwrap_or_else(|| nalgebra_eigenvalues(&b))
@@ -124,7 +138,7 @@ pub fn eigenvalue_poles_nalgebra(gains: &Gains) -> [C64; 3] {
     eigenvalues_balanced_nalgebra(gains.gain(), gains.dt())
 }
 
-/// [`eigenvalue_poles_nalgebra`] for an arbitrary gain vector K (physical units) and period T.
+/// [`eigenvalue_poles_nalgebra`] for an arbitrary gain vector K (49), physical units, period T.
 pub fn eigenvalues_balanced_nalgebra(k: [f64; 3], dt: f64) -> [C64; 3] {
     nalgebra_eigenvalues(&balanced_transition_matrix(k, dt))
 }
@@ -296,7 +310,7 @@ pub fn polynomial_poles(gains: &Gains) -> [C64; 3] {
 }
 
 /// Largest distance between two sets of three poles, matched greedily (each pole of `a` to the
-/// nearest unused pole of `b`).
+/// nearest unused pole of `b`): the discrepancy measure of SPEC §3's three-way check.
 pub fn max_pole_distance(a: &[C64; 3], b: &[C64; 3]) -> f64 {
     // Squared distances (no hypot); if a square overflows or underflows, redo with hypot.
     let worst2 = matched_worst(a, b, |z| z.norm_sqr());
@@ -329,7 +343,7 @@ fn matched_worst(a: &[C64; 3], b: &[C64; 3], dist: impl Fn(C64) -> f64) -> f64 {
 pub struct PoleVerification {
     /// Closed-form poles ([`closed_form_poles`]).
     pub closed_form: [C64; 3],
-    /// Eigenvalues of (I − KH)F ([`eigenvalue_poles`]).
+    /// Eigenvalues of (I − KH)F ([`eigenvalue_poles`]: the 3×3 Francis-QR kernel).
     pub eigenvalues: [C64; 3],
     /// Roots of the corrected (54) ([`polynomial_poles`]).
     pub polynomial_roots: [C64; 3],
@@ -341,7 +355,10 @@ pub struct PoleVerification {
     pub jury_stable: bool,
 }
 
-/// Verifies the poles of a design three ways and runs Jury's test (SPEC §3).
+/// Verifies the poles of a design three ways and runs Jury's test (SPEC §3): closed form
+/// ([`closed_form_poles`]), eigenvalues of (I − KH)F ([`eigenvalue_poles`], the 3×3 kernel),
+/// roots of the corrected (54) ([`polynomial_poles`]), Jury on det(zI − (I−KH)F)
+/// ([`characteristic_polynomial`]). No allocation.
 pub fn verify_poles(gains: &Gains) -> PoleVerification {
     let closed = closed_form_poles(gains.s()).unwrap_or([C64::new(f64::NAN, f64::NAN); 3]);
     let eig = eigenvalue_poles(gains);

@@ -168,14 +168,18 @@ pub(crate) fn crba_from_trig(model: &Model, data: &mut Data) {
         }
     }
 }
-/// Fills `data.st`, `data.ct` with sin θ_i, cos θ_i at q and `data.mm` with M(q) (armature
-/// included) by [`crba_from_trig`]. Inputs assumed validated.
+/// Fills `data.st`, `data.ct` with sin θ_i, cos θ_i at q for joints 2..n and `data.mm` with
+/// M(q) (armature included) by [`crba_from_trig`]. M does not depend on θ_1, so its sine and
+/// cosine are not computed: entry 0 is set to NaN, so that no kernel can silently reuse a
+/// stale value. Inputs assumed validated.
 #[inline]
 pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
     let links = model.k();
     let n = links.len().min(MAX_DOF);
     let q = &q[..n];
-    for (i, l) in links[..n].iter().enumerate() {
+    data.st[0] = f64::NAN;
+    data.ct[0] = f64::NAN;
+    for (i, l) in links[..n].iter().enumerate().skip(1) {
         let (st, ct) = (q[i] + l.offset).sin_cos();
         data.st[i] = st;
         data.ct[i] = ct;

@@ -10,7 +10,8 @@ use nalgebra::{Matrix3, Vector3};
 #[derive(Debug, Clone)]
 pub struct Data {
     pub(crate) n: usize,
-    /// sin θ_i, cos θ_i at the q of the last kernel call (θ = q + offset).
+    /// sin θ_i, cos θ_i at the q of the last kernel call (θ = q + offset); after the mass-matrix
+    /// kernels entry 0 is NaN (M does not depend on θ_1, which they skip).
     pub(crate) st: [f64; MAX_DOF],
     pub(crate) ct: [f64; MAX_DOF],
     // RNEA

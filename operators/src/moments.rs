@@ -319,9 +319,7 @@ pub fn qbk_moment(n: usize, q: f64, m: u32, x: f64) -> f64 {
     // h[d][r] = h_d([0], …, [r]) for d ≤ m, r ≤ m: h_0 = 1, h_d(y_0) = 0 (y_0 = 0),
     // h_d(y_0..y_r) = h_d(y_0..y_{r−1}) + y_r h_{d−1}(y_0..y_r).
     let mut h = vec![vec![0.0; m + 1]; m + 1];
-    for r in 0..=m {
-        h[0][r] = 1.0;
-    }
+    h[0].fill(1.0);
     for d in 1..=m {
         for r in 1..=m {
             h[d][r] = h[d][r - 1] + qi(r) * h[d - 1][r];

@@ -430,8 +430,9 @@ impl Operator {
 /// The terms k ∈ [lo, hi] of the Bernstein sum Σ_k G_k b_{n,k}(x) that the fast path keeps
 /// for n > 160: a window around n·min(x, 1−x) (indices mirrored, k ↦ n − k, when x > ½) whose
 /// complement carries binomial mass ≤ 2 exp(−L) = 2^−55 by Bernstein's inequality
-/// P(|K − nx| ≥ t) ≤ 2 exp(−t²/(2(n x(1−x) + t/3))), with t solving the exponent = L = 56 ln 2.
-/// Returns (lo, hi) in mirrored indices for x > ½.
+/// P(|K − nx| ≥ t) ≤ 2 exp(−t²/(2(n x(1−x) + t/3))), with t solving the exponent = L = 56 ln 2,
+/// then widened to whole blocks of 8 indices (lo down to a multiple of 8, hi to the end of its
+/// block, at most n), which only adds terms. Returns (lo, hi) in mirrored indices for x > ½.
 pub fn significant_window(n: usize, x: f64) -> (usize, usize) {
     crate::eval::window(n, x.min(1.0 - x))
 }

@@ -9,8 +9,11 @@
 //!   target;
 //! - `full_design_and_verify_nalgebra/λ`: the same with the eigenvalues from nalgebra's general
 //!   `Schur` (`eigenvalue_poles_nalgebra`), the reference route, timed alongside;
-//! - components per λ: `gains`, `closed_form_poles`, `eigenvalues_kernel`, `eigenvalues_nalgebra`,
-//!   `roots_of_54`, `jury`, `dc_gain`; and `verify_without_eigenvalues` at the design point.
+//! - `verify_without_eigenvalues` at the design point.
+//!
+//! Group `verification_components` (1 s warm-up, 1 s measurement), per λ: `gains`,
+//! `closed_form_poles`, `eigenvalues_kernel`, `eigenvalues_nalgebra`, `roots_of_54`, `jury`,
+//! `dc_gain`. Group `s_from_lambda` runs 1 s + 2 s per id.
 #![allow(missing_docs)] // criterion_group! generates undocumented items; bench targets are not library API
 use bks_observer_tuning::poles::max_pole_distance;
 use bks_observer_tuning::{
@@ -25,6 +28,9 @@ const LAMBDAS: [f64; 6] = [1e-12, 1e-6, 729.0 / 3410.0, 10.0, 1e4, 1e12];
 
 fn s_from_lambda(c: &mut Criterion) {
     let mut g = c.benchmark_group("s_from_lambda");
+    // ~60–100 ns per call: 2 s of measurement is ≥ 20 M iterations.
+    g.warm_up_time(std::time::Duration::from_secs(1));
+    g.measurement_time(std::time::Duration::from_secs(2));
     for &l in &LAMBDAS {
         g.bench_with_input(BenchmarkId::new("stable_halley", l), &l, |b, &l| {
             b.iter(|| s_from_tracking_index(black_box(l)))
@@ -80,6 +86,30 @@ fn verification(c: &mut Criterion) {
                 })
             },
         );
+    }
+    // Everything but the eigenvalues, at the design point.
+    g.bench_function("verify_without_eigenvalues", |b| {
+        b.iter(|| {
+            let gains = Gains::from_tracking_index(black_box(729.0 / 3410.0), 1e-3).unwrap();
+            let closed = closed_form_poles(gains.s());
+            let roots = polynomial_poles(&gains);
+            let poly =
+                characteristic_polynomial(gains.alpha(), gains.beta(), gains.gamma()).unwrap();
+            let stable = jury_stable(&poly);
+            let dc = TransferFunction::position(&gains).dc_gain();
+            (closed, roots, stable, dc)
+        })
+    });
+    g.finish();
+}
+
+/// Where the verification's time goes, per λ (nanosecond-scale parts: 1 s warm-up and 1 s of
+/// measurement each keep the whole `cargo bench` within its 15-min budget).
+fn verification_components(c: &mut Criterion) {
+    let mut g = c.benchmark_group("verification_components");
+    g.warm_up_time(std::time::Duration::from_secs(1));
+    g.measurement_time(std::time::Duration::from_secs(1));
+    for &l in &[729.0 / 3410.0, 1e-6, 1e4] {
         let gains = Gains::from_tracking_index(l, 1e-3).unwrap();
         g.bench_with_input(BenchmarkId::new("gains", l), &l, |b, &l| {
             b.iter(|| Gains::from_tracking_index(black_box(l), 1e-3).unwrap())
@@ -104,19 +134,6 @@ fn verification(c: &mut Criterion) {
             b.iter(|| TransferFunction::position(black_box(&gains)).dc_gain())
         });
     }
-    // Everything but the eigenvalues, at the design point.
-    g.bench_function("verify_without_eigenvalues", |b| {
-        b.iter(|| {
-            let gains = Gains::from_tracking_index(black_box(729.0 / 3410.0), 1e-3).unwrap();
-            let closed = closed_form_poles(gains.s());
-            let roots = polynomial_poles(&gains);
-            let poly =
-                characteristic_polynomial(gains.alpha(), gains.beta(), gains.gamma()).unwrap();
-            let stable = jury_stable(&poly);
-            let dc = TransferFunction::position(&gains).dc_gain();
-            (closed, roots, stable, dc)
-        })
-    });
     g.finish();
 }
 
@@ -135,5 +152,11 @@ fn observer_step(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, s_from_lambda, verification, observer_step);
+criterion_group!(
+    benches,
+    s_from_lambda,
+    verification,
+    verification_components,
+    observer_step
+);
 criterion_main!(benches);

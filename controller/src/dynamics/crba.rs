@@ -5,7 +5,7 @@
 
 use super::rnea::check_data;
 use crate::error::{check_len, check_vec};
-use crate::robot::dh::{dh_origin, dh_rotation, rx_mul, rz_mul, Sym3};
+use crate::robot::dh::{dh_origin, dh_rotation, rx_mul, rz_mul, AlphaKind, Sym3};
 use crate::robot::model::LinkK;
 use crate::robot::{Data, Model, MAX_DOF};
 use crate::Error;
@@ -147,7 +147,10 @@ pub(crate) fn crba_from_trig(model: &Model, data: &mut Data) {
         mm[i][i] = jc.zz + l.armature;
         let mut nv = Vector3::new(jc.xz, jc.yz, jc.zz);
         let mut fv = Vector3::new(-hc.y, hc.x, 0.0);
-        for k in (0..i).rev() {
+        if i == 0 {
+            continue;
+        }
+        for k in (1..i).rev() {
             let c = &links[k];
             let (s, co) = (st[k + 1], ct[k + 1]);
             let f2 = rx_mul(c.kind, c.sa, c.ca, &rz_mul(s, co, &fv));
@@ -159,15 +162,25 @@ pub(crate) fn crba_from_trig(model: &Model, data: &mut Data) {
                 n2.z + c.a * f2.y,
             );
             fv = f2;
+            mm[i][k] = nv.z;
             mm[k][i] = nv.z;
         }
-    }
-    for i in 0..n {
-        for k in 0..i {
-            mm[i][k] = mm[k][i];
-        }
+        // Into frame 1′ only n_z is needed: n_z = (Rx Rz n)_z + a (Rx Rz f)_y.
+        let c = &links[0];
+        let (s, co) = (st[1], ct[1]);
+        let (ny, fy) = (s * nv.x + co * nv.y, s * fv.x + co * fv.y); // (Rz ·)_y
+        let (nz, fyy) = match c.kind {
+            AlphaKind::Zero => (nv.z, fy),
+            AlphaKind::PlusHalfPi => (ny, -fv.z),
+            AlphaKind::MinusHalfPi => (-ny, fv.z),
+            AlphaKind::General => (c.sa * ny + c.ca * nv.z, c.ca * fy - c.sa * fv.z),
+        };
+        let v = nz + c.a * fyy;
+        mm[i][0] = v;
+        mm[0][i] = v;
     }
 }
+
 /// Fills `data.st`, `data.ct` with sin θ_i, cos θ_i at q for joints 2..n and `data.mm` with
 /// M(q) (armature included) by [`crba_from_trig`]. M does not depend on θ_1, so its sine and
 /// cosine are not computed: entry 0 is set to NaN, so that no kernel can silently reuse a
@@ -204,8 +217,8 @@ pub fn mass_matrix(
     check_vec("q", q, n)?;
     check_len("mass matrix", out, n * n)?;
     crba_unchecked(model, data, q);
-    for i in 0..n {
-        out[i * n..(i + 1) * n].copy_from_slice(&data.mm[i][..n]);
+    for (row, m) in out.chunks_exact_mut(n).zip(&data.mm) {
+        row.copy_from_slice(&m[..n]);
     }
     Ok(())
 }

@@ -206,6 +206,7 @@ pub(crate) fn crba_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
 ///
 /// # Errors
 /// [`Error::WrongLength`] (q: n, out: n², data DOF), [`Error::NonFinite`].
+#[inline]
 pub fn mass_matrix(
     model: &Model,
     data: &mut Data,

@@ -28,8 +28,8 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items; bench targets are not library API
 
 use bks_operators::convergence;
-use bks_operators::table1::{run_table1, NamedFunction, Table1Config, Variant, NARROW_CELL};
-use bks_operators::{Func, Operator, OperatorSpec, Target};
+use bks_operators::table1::{run_table1, NamedFunction, Robust, Table1Config, Variant};
+use bks_operators::{Operator, OperatorSpec};
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use std::collections::BTreeMap;
@@ -139,34 +139,6 @@ fn ks_or_stancu(n: usize, stancu: bool) -> OperatorSpec {
             n,
             stancu_a: KS_A,
             stancu_b: KS_B,
-        }
-    }
-}
-
-/// The table1 module's target (private there): adaptive Gauss–Legendre cell means, falling back
-/// to the composite 2-point Gauss rule on pieces of width ≤ [`NARROW_CELL`] (at most 10⁵) where
-/// the adaptive rule's relative tolerance is unattainable (f ≈ 0 on the cell, e.g.
-/// `case2_joint2` on a KS cell ending just past the pulse's start x = 0.6).
-struct Robust<'a>(&'a NamedFunction);
-
-impl Target for Robust<'_> {
-    fn value(&self, t: f64) -> bks_operators::Result<f64> {
-        Func(|x: f64| self.0.eval(x)).value(t)
-    }
-    fn cell_mean(&self, lo: f64, hi: f64) -> bks_operators::Result<f64> {
-        match Func(|x: f64| self.0.eval(x)).cell_mean(lo, hi) {
-            Err(bks_operators::Error::Quadrature { .. }) => {
-                let k = ((hi - lo) / NARROW_CELL).ceil().clamp(1.0, 1e5) as usize;
-                let w = (hi - lo) / k as f64;
-                let d = 0.5 * w / 3f64.sqrt();
-                let mut sum = 0.0;
-                for i in 0..k {
-                    let c = lo + (i as f64 + 0.5) * w;
-                    sum += self.value(c - d)? + self.value(c + d)?;
-                }
-                Ok(sum / (2 * k) as f64)
-            }
-            other => other,
         }
     }
 }

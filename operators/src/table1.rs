@@ -363,7 +363,8 @@ const FALLBACK_MAX_PIECES: usize = 100_000;
 /// q-cells of q-BK with q = 0.6 (widths ∝ q^k) — and it reports [`crate::Error::Quadrature`].
 /// The fallback is the composite 2-point Gauss rule on K = ⌈|I|/[`NARROW_CELL`]⌉ pieces of
 /// half-width h ≤ 5·10⁻⁷: error ≤ h⁴ max|f⁗|/135 ≈ 5·10⁻²⁸ max|f⁗| per unit length.
-struct Robust<'a>(&'a NamedFunction);
+/// Used by Table 1 (SPEC §2.4) and by the accuracy benchmarks.
+pub struct Robust<'a>(pub &'a NamedFunction);
 
 impl Target for Robust<'_> {
     fn value(&self, t: f64) -> crate::Result<f64> {

@@ -59,11 +59,6 @@ pub(crate) struct LinkK {
     pub pstar: Vector3<f64>,
     /// First moment m·c about the origin of frame i, in frame i.
     pub h: Vector3<f64>,
-    /// Rotational inertia about the origin of frame i, in frame i: I_c + m(|c|²E − c cᵀ).
-    pub jo: Matrix3<f64>,
-    /// Linear part of joint i's motion subspace at the origin of frame i, in frame i:
-    /// a × p* = [0, a cos α, −a sin α] with axis a = Rᵢᵀz₀ = [0, sin α, cos α].
-    pub lin: Vector3<f64>,
     /// How Rx(α) is applied ([`AlphaKind`]; `sa`, `ca` are exact for the snapped kinds).
     pub kind: AlphaKind,
     /// First moment m·r of the link about origin i−1 in the joint frame i′ (frame i−1 turned
@@ -208,10 +203,6 @@ impl Model {
                 coul_neg: g * p.coulomb[1],
                 pstar: Vector3::new(p.a, p.d * sa, p.d * ca),
                 h: com * p.mass,
-                jo: inertia
-                    + (Matrix3::from_diagonal_element(com.dot(&com)) - com * com.transpose())
-                        * p.mass,
-                lin: Vector3::new(0.0, p.a * ca, -p.a * sa),
                 kind,
                 hj: r * p.mass,
                 jj,

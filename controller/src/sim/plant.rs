@@ -134,6 +134,18 @@ impl Plant {
         }
     }
 
+    /// τ + τ_d(t): the applied torque plus the scenario's external torque (first n entries).
+    #[inline]
+    fn total_torque(&self, tau: &[f64], t: f64) -> [f64; MAX_DOF] {
+        let n = self.dof();
+        let mut tt = [0.0; MAX_DOF];
+        self.external_torque(t, &mut tt[..n]);
+        for i in 0..n {
+            tt[i] += tau[i];
+        }
+        tt
+    }
+
     /// True q̈ (rad/s²) under applied τ at time t, inputs unchecked.
     #[inline]
     pub(crate) fn accel_unchecked(
@@ -146,11 +158,7 @@ impl Plant {
         qdd: &mut [f64],
     ) -> Result<(), Error> {
         let n = self.dof();
-        let mut tt = [0.0; MAX_DOF];
-        self.external_torque(t, &mut tt[..n]);
-        for i in 0..n {
-            tt[i] += tau[i];
-        }
+        let tt = self.total_torque(tau, t);
         forward_unchecked(&self.truth, &mut ws.truth, q, qd, &tt[..n], qdd)
     }
 
@@ -204,11 +212,7 @@ impl Plant {
             ws.truth.st[i] = st;
             ws.truth.ct[i] = ct;
         }
-        let mut tt = [0.0; MAX_DOF];
-        self.external_torque(t, &mut tt[..n]);
-        for i in 0..n {
-            tt[i] += tau[i];
-        }
+        let tt = self.total_torque(tau, t);
         forward_unchecked_with_trig(&self.truth, &mut ws.truth, qd, &tt[..n], qdd)
     }
 

@@ -127,11 +127,31 @@ fn composite_to_parent(l: &LinkK, st: f64, ct: f64, m: f64, h: &mut Vector3<f64>
 /// by n ← R n + p̃_k × R f, f ← R f with R = Rx(α_k)Rz(θ_{k+1}), and M_ki = n_z; then the
 /// composite is moved to frame (i−1)′ ([`composite_to_parent`]) and link i−1 added. θ_1 never
 /// enters (M does not depend on q_1), and a snapped twist ([`crate::robot::dh::AlphaKind`]) costs no arithmetic.
+///
+/// Dispatches on n to a copy compiled for that size (constant loop bounds; the same
+/// operations in the same order).
 #[inline]
 pub(crate) fn crba_from_trig(model: &Model, data: &mut Data) {
-    let links = model.k();
-    let n = links.len().min(MAX_DOF);
-    let links = &links[..n];
+    match model.k().len() {
+        0 => {}
+        1 => crba_from_trig_n::<1>(model, data),
+        2 => crba_from_trig_n::<2>(model, data),
+        3 => crba_from_trig_n::<3>(model, data),
+        4 => crba_from_trig_n::<4>(model, data),
+        5 => crba_from_trig_n::<5>(model, data),
+        6 => crba_from_trig_n::<6>(model, data),
+        7 => crba_from_trig_n::<7>(model, data),
+        _ => crba_from_trig_n::<MAX_DOF>(model, data),
+    }
+}
+
+/// [`crba_from_trig`] for n = N links (N ≤ [`MAX_DOF`], N ≤ the model's DOF).
+#[inline]
+fn crba_from_trig_n<const N: usize>(model: &Model, data: &mut Data) {
+    let Some(links) = model.k().first_chunk::<N>() else {
+        return; // unreachable: the dispatch passes N = the model's DOF
+    };
+    let n = N;
     let (st, ct, mm) = (&data.st, &data.ct, &mut data.mm);
     let mut mc = 0.0;
     let mut hc = Vector3::<f64>::zeros();

@@ -12,20 +12,45 @@ use crate::Error;
 ///
 /// Pivot j: D_j = M_jj − Σ_{k<j} L_jk² D_k (the square of LLᵀ's pivot); L_ij =
 /// (M_ij − Σ_{k<j} L_ik L_jk D_k)/D_j.
+///
+/// Dispatches on n to a copy compiled for that size (every loop bound a constant, so the
+/// loops unroll): the same operations in the same order as a run-time n.
 #[inline]
 pub(crate) fn ldlt(
     a: &mut [[f64; MAX_DOF]; MAX_DOF],
     n: usize,
     what: &'static str,
 ) -> Result<[f64; MAX_DOF], Error> {
-    let n = n.min(MAX_DOF);
+    match n {
+        0 => Ok([0.0; MAX_DOF]),
+        1 => ldlt_n::<1>(a, what),
+        2 => ldlt_n::<2>(a, what),
+        3 => ldlt_n::<3>(a, what),
+        4 => ldlt_n::<4>(a, what),
+        5 => ldlt_n::<5>(a, what),
+        6 => ldlt_n::<6>(a, what),
+        7 => ldlt_n::<7>(a, what),
+        _ => ldlt_n::<MAX_DOF>(a, what),
+    }
+}
+
+/// [`ldlt`] for n = N (N ≤ [`MAX_DOF`]).
+#[inline]
+fn ldlt_n<const N: usize>(
+    a: &mut [[f64; MAX_DOF]; MAX_DOF],
+    what: &'static str,
+) -> Result<[f64; MAX_DOF], Error> {
     let mut inv = [0.0; MAX_DOF];
     let mut c = [0.0; MAX_DOF];
-    for j in 0..n {
+    // Constant trip counts with the triangular bounds as conditions: the loops unroll fully
+    // (same operations, same order as the triangular loops).
+    for j in 0..N.min(MAX_DOF) {
         let mut d = a[j][j];
-        for k in 0..j {
-            c[k] = a[j][k] * a[k][k]; // L_jk D_k
-            d -= a[j][k] * c[k];
+        for k in 0..N.min(MAX_DOF) {
+            if k < j {
+                c[k] = a[j][k] * a[k][k]; // L_jk D_k
+                d -= a[j][k] * c[k];
+            }
         }
         if d <= 0.0 || !d.is_finite() {
             return Err(Error::NotPositiveDefinite {
@@ -37,18 +62,23 @@ pub(crate) fn ldlt(
         a[j][j] = d;
         let r = 1.0 / d;
         inv[j] = r;
-        for i in (j + 1)..n {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * c[k];
+        for i in 0..N.min(MAX_DOF) {
+            if i > j {
+                let mut s = a[i][j];
+                for k in 0..N.min(MAX_DOF) {
+                    if k < j {
+                        s -= a[i][k] * c[k];
+                    }
+                }
+                a[i][j] = s * r;
             }
-            a[i][j] = s * r;
         }
     }
     Ok(inv)
 }
 
 /// Solves L D Lᵀ x = b in place (b overwritten with x), L and `inv` = 1/D from [`ldlt`].
+/// Dispatches on n like [`ldlt`].
 #[inline]
 pub(crate) fn ldlt_solve(
     l: &[[f64; MAX_DOF]; MAX_DOF],
@@ -56,7 +86,27 @@ pub(crate) fn ldlt_solve(
     n: usize,
     b: &mut [f64],
 ) {
-    let n = n.min(MAX_DOF);
+    match n {
+        0 => {}
+        1 => ldlt_solve_n::<1>(l, inv, b),
+        2 => ldlt_solve_n::<2>(l, inv, b),
+        3 => ldlt_solve_n::<3>(l, inv, b),
+        4 => ldlt_solve_n::<4>(l, inv, b),
+        5 => ldlt_solve_n::<5>(l, inv, b),
+        6 => ldlt_solve_n::<6>(l, inv, b),
+        7 => ldlt_solve_n::<7>(l, inv, b),
+        _ => ldlt_solve_n::<MAX_DOF>(l, inv, b),
+    }
+}
+
+/// [`ldlt_solve`] for n = N (N ≤ [`MAX_DOF`]).
+#[inline]
+fn ldlt_solve_n<const N: usize>(
+    l: &[[f64; MAX_DOF]; MAX_DOF],
+    inv: &[f64; MAX_DOF],
+    b: &mut [f64],
+) {
+    let n = N.min(MAX_DOF);
     let b = &mut b[..n];
     for i in 0..n {
         let mut s = b[i];

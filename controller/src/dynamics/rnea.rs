@@ -66,6 +66,9 @@ pub(crate) fn rnea_rigid_with_trig(
 ///
 /// The DH rotations are applied as two plane rotations ([`rot_mul`], [`rot_tr_mul`]), never
 /// as 3×3 matrices. `TRIG`: compute sin θ_i, cos θ_i from q into `data`; otherwise read them.
+///
+/// Dispatches on n to a copy compiled for that size (constant loop bounds; the same
+/// operations in the same order).
 #[inline(always)]
 fn rnea_core<const TRIG: bool>(
     model: &Model,
@@ -76,9 +79,34 @@ fn rnea_core<const TRIG: bool>(
     gravity: bool,
     tau: &mut [f64],
 ) {
-    let links = model.k();
-    let n = links.len().min(MAX_DOF);
-    let links = &links[..n];
+    match model.k().len() {
+        0 => {}
+        1 => rnea_core_n::<TRIG, 1>(model, data, q, qd, qdd, gravity, tau),
+        2 => rnea_core_n::<TRIG, 2>(model, data, q, qd, qdd, gravity, tau),
+        3 => rnea_core_n::<TRIG, 3>(model, data, q, qd, qdd, gravity, tau),
+        4 => rnea_core_n::<TRIG, 4>(model, data, q, qd, qdd, gravity, tau),
+        5 => rnea_core_n::<TRIG, 5>(model, data, q, qd, qdd, gravity, tau),
+        6 => rnea_core_n::<TRIG, 6>(model, data, q, qd, qdd, gravity, tau),
+        7 => rnea_core_n::<TRIG, 7>(model, data, q, qd, qdd, gravity, tau),
+        _ => rnea_core_n::<TRIG, MAX_DOF>(model, data, q, qd, qdd, gravity, tau),
+    }
+}
+
+/// [`rnea_core`] for n = N links (N ≤ [`MAX_DOF`], N ≤ the model's DOF).
+#[inline]
+fn rnea_core_n<const TRIG: bool, const N: usize>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    gravity: bool,
+    tau: &mut [f64],
+) {
+    let Some(links) = model.k().first_chunk::<N>() else {
+        return; // unreachable: the dispatch passes N = the model's DOF
+    };
+    let n = N;
     let (qd, qdd, tau) = (&qd[..n], &qdd[..n], &mut tau[..n]);
     if TRIG {
         let q = &q[..n];

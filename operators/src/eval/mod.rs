@@ -50,8 +50,14 @@ pub const HORNER_MAX: usize = 160;
 /// Interleaved Horner chains (n ≤ [`HORNER_MAX`]).
 pub const LANES: usize = 4;
 
-/// Interleaved pmf lanes of the windowed sum (n > [`HORNER_MAX`]).
+/// Interleaved pmf lanes of the ratio-table kernel, and the block length of both windowed
+/// kernels (n > [`HORNER_MAX`]).
 pub const STRIDE: usize = 8;
+
+/// Smallest degree evaluated by the streamed kernel (9 bytes per term read instead of 16);
+/// below it the ratio-table kernel is faster (its tables fit in L2 and it does less arithmetic
+/// per term). Measured crossover ≈ 1.5·10⁵ on the reference host (2 MB L2 per core).
+pub const STREAM_MIN: usize = 150_000;
 
 /// L = 56 ln 2: the window drops at most 2e^{−L} = 2^{−55} of the binomial mass (see [`window`]).
 pub const LN_TAIL: f64 = 56.0 * std::f64::consts::LN_2;
@@ -97,8 +103,10 @@ enum Kind {
     /// Scaled coefficients C(n,k)G_k, zero-padded to `m` (a multiple of [`LANES`]), forward
     /// then reversed: `c[..m]` for x ≤ ½, `c[m..]` for x > ½.
     Horner { c: Vec<f64>, m: usize },
-    /// The windowed sum's tables.
+    /// The ratio-table kernel's tables (HORNER_MAX < n < STREAM_MIN).
     Window(Window),
+    /// The streamed kernel's tables (n ≥ STREAM_MIN).
+    Stream(StreamEval),
 }
 
 /// The window data in [`Block`]s of [`STRIDE`] indices j = STRIDE·b + c, zero-padded past
@@ -120,6 +128,31 @@ impl Window {
     }
 }
 
+/// The streamed kernel (n ≥ [`STREAM_MIN`]), see [`stream`].
+#[derive(Debug, Clone, PartialEq)]
+struct StreamEval(stream::Stream);
+
+impl StreamEval {
+    /// The streamed sum with the dispatched kernel, G = `g` (endpoints exact). Out of line
+    /// for the same reason as [`Window::eval`].
+    #[inline(never)]
+    fn eval(&self, g: &[f64], x: f64) -> f64 {
+        self.eval_with(g, x, block_sum_dispatch)
+    }
+
+    #[inline(always)]
+    fn eval_with(&self, g: &[f64], x: f64, sum: impl FnOnce(Job<'_>) -> f64) -> f64 {
+        let n = g.len() - 1;
+        if x <= 0.0 {
+            return g[0];
+        }
+        if x >= 1.0 {
+            return g[n];
+        }
+        self.0.eval(n, x, sum)
+    }
+}
+
 /// [`STRIDE`] consecutive coefficients and their lane ratios
 /// ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i) (0 once a factor reaches zero), cache-line aligned.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -133,7 +166,21 @@ impl BernsteinEval {
     /// From the coefficients G_0..G_n (n = len − 1 ≥ 0).
     pub(crate) fn new(g: Vec<f64>) -> Self {
         let n = g.len() - 1;
-        let kind = if n <= HORNER_MAX {
+        let kernel = if n <= HORNER_MAX {
+            Kernel::Horner
+        } else if n < STREAM_MIN {
+            Kernel::Table
+        } else {
+            Kernel::Stream
+        };
+        Self::with_kernel(g, kernel)
+    }
+
+    /// From the coefficients with the kernel chosen by the caller (tests force the windowed
+    /// kernels on either side of [`STREAM_MIN`]; both need n > [`HORNER_MAX`]).
+    fn with_kernel(g: Vec<f64>, kernel: Kernel) -> Self {
+        let n = g.len() - 1;
+        let kind = if kernel == Kernel::Horner {
             let m = (n + 1).div_ceil(LANES) * LANES;
             let mut c = vec![0.0; 2 * m];
             let mut binom = 1.0;
@@ -143,6 +190,8 @@ impl BernsteinEval {
                 binom = binom * (n - k) as f64 / (k + 1) as f64;
             }
             Kind::Horner { c, m }
+        } else if kernel == Kernel::Stream {
+            Kind::Stream(StreamEval(stream::Stream::new(&g)))
         } else {
             let nb = (n + 1).div_ceil(STRIDE);
             let zero = Block {
@@ -174,6 +223,7 @@ impl BernsteinEval {
         match &self.kind {
             Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
             Kind::Window(win) => win.eval(&self.g, x),
+            Kind::Stream(st) => st.eval(&self.g, x),
         }
     }
 
@@ -184,8 +234,57 @@ impl BernsteinEval {
         match &self.kind {
             Kind::Horner { c, m } => horner(c, *m, self.g.len() - 1, x),
             Kind::Window(win) => windowed(&self.g, &win.fwd, &win.rev, x, block_sum_baseline),
+            Kind::Stream(st) => st.eval_with(&self.g, x, block_sum_baseline),
         }
     }
+
+    /// [`Self::new`] with the windowed kernel forced (n > [`HORNER_MAX`]): the streamed one
+    /// (`stream = true`) or the ratio-table one, whatever n.
+    #[cfg(test)]
+    pub(crate) fn new_windowed(g: Vec<f64>, stream: bool) -> Self {
+        assert!(
+            g.len() > HORNER_MAX + 1,
+            "windowed kernels need n > HORNER_MAX"
+        );
+        let kernel = if stream {
+            Kernel::Stream
+        } else {
+            Kernel::Table
+        };
+        Self::with_kernel(g, kernel)
+    }
+
+    /// The streamed kernel summed over every group from j = 0 (no window; 0 < x < 1), with
+    /// the dispatched (`baseline = false`) or the baseline build.
+    #[cfg(test)]
+    pub(crate) fn eval_stream_all(&self, x: f64, baseline: bool) -> f64 {
+        let Kind::Stream(st) = &self.kind else {
+            panic!("not the streamed kernel")
+        };
+        let n = self.g.len() - 1;
+        if baseline {
+            st.0.eval_all(n, x, block_sum_baseline)
+        } else {
+            st.0.eval_all(n, x, block_sum_dispatch)
+        }
+    }
+
+    /// Whether the streamed kernel evaluates this polynomial.
+    #[cfg(test)]
+    pub(crate) fn is_streamed(&self) -> bool {
+        matches!(self.kind, Kind::Stream(_))
+    }
+}
+
+/// The evaluation scheme of a [`BernsteinEval`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kernel {
+    /// Interleaved Horner chains (n ≤ [`HORNER_MAX`]).
+    Horner,
+    /// The ratio-table windowed sum.
+    Table,
+    /// The streamed windowed sum.
+    Stream,
 }
 
 /// Σ_{k<m} c_k s^k · z^n with [`LANES`] chains in s^LANES; `c` holds both orientations.
@@ -270,7 +369,7 @@ fn windowed(
     fwd: &[Block],
     rev: &[Block],
     x: f64,
-    sum: impl FnOnce(&[Block], [f64; STRIDE], f64) -> f64,
+    sum: impl FnOnce(Job<'_>) -> f64,
 ) -> f64 {
     let n = g.len() - 1;
     if x <= 0.0 {
@@ -298,7 +397,37 @@ fn windowed(
         sp *= sp;
     }
     let blocks = if mirrored { rev } else { fwd };
-    sum(&blocks[lo / STRIDE..=hi / STRIDE], w, sp)
+    sum(Job::Table {
+        blocks: &blocks[lo / STRIDE..=hi / STRIDE],
+        w,
+        sp,
+    })
+}
+
+/// One windowed sum, as handed to the dispatched kernels.
+enum Job<'a> {
+    /// [`block_sum`] over the ratio-table blocks with the lane prefix weights `w` and s^STRIDE.
+    Table {
+        blocks: &'a [Block],
+        w: [f64; STRIDE],
+        sp: f64,
+    },
+    /// [`stream::group_sum`] over the groups starting at index `j0`, degree `n`, s = y/(1−y).
+    Stream {
+        groups: &'a [stream::Group],
+        j0: usize,
+        n: usize,
+        s: f64,
+    },
+}
+
+/// The kernel of a [`Job`]; always inlined into each build.
+#[inline(always)]
+fn run(job: Job<'_>) -> f64 {
+    match job {
+        Job::Table { blocks, w, sp } => block_sum(blocks, w, sp),
+        Job::Stream { groups, j0, n, s } => stream::group_sum(groups, j0, n, s),
+    }
 }
 
 /// Σ w_j G'_j / Σ w_j over whole blocks: per block num += w·G', den += w, w ← w·ρ·s^STRIDE,
@@ -337,32 +466,36 @@ fn block_sum(blocks: &[Block], mut w: [f64; STRIDE], sp: f64) -> f64 {
     tn / td
 }
 
-/// [`block_sum`] compiled for the baseline target (SSE2 on x86-64).
-fn block_sum_baseline(blocks: &[Block], w: [f64; STRIDE], sp: f64) -> f64 {
-    block_sum(blocks, w, sp)
+/// The kernels ([`block_sum`], [`stream::group_sum`]) compiled for the baseline target (SSE2
+/// on x86-64).
+fn block_sum_baseline(job: Job<'_>) -> f64 {
+    run(job)
 }
 
-/// [`block_sum`] on the widest instruction set detected at run time: an AVX2 copy on x86-64
+/// The kernels ([`block_sum`], [`stream::group_sum`]) on the widest instruction set detected
+/// at run time: an AVX2 copy on x86-64
 /// CPUs that have it (std caches the CPUID result; the check is one relaxed atomic load), the
 /// baseline build otherwise. Both copies perform the same IEEE operations in the same order
 /// per lane (Rust never contracts a·b + c into an FMA), so the results are bit-identical.
 #[allow(unsafe_code)] // the one exception in the crate; see the module doc
 #[inline]
-fn block_sum_dispatch(blocks: &[Block], w: [f64; STRIDE], sp: f64) -> f64 {
+fn block_sum_dispatch(job: Job<'_>) -> f64 {
     #[cfg(target_arch = "x86_64")]
     {
         #[target_feature(enable = "avx2")]
-        unsafe fn avx2(blocks: &[Block], w: [f64; STRIDE], sp: f64) -> f64 {
-            block_sum(blocks, w, sp)
+        unsafe fn avx2(job: Job<'_>) -> f64 {
+            run(job)
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: `avx2` only requires the AVX2 target feature, which was detected on
             // this CPU at run time just above; it has no other precondition.
-            return unsafe { avx2(blocks, w, sp) };
+            return unsafe { avx2(job) };
         }
     }
-    block_sum_baseline(blocks, w, sp)
+    block_sum_baseline(job)
 }
+
+mod stream;
 
 #[cfg(test)]
 mod tests;

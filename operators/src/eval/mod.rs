@@ -2,7 +2,7 @@
 //! b_{n,k}(x) = C(n,k) x^k (1−x)^{n−k} (SPEC §2, the coefficient form of SPEC §2.2 item 6;
 //! issue 2 item 4). [`Prepared`](crate::Prepared) uses it for every Bernstein-family operator.
 //!
-//! Both schemes first mirror x > ½ to y = 1 − x (exact, Sterbenz) with the coefficients read in
+//! All schemes first mirror x > ½ to y = 1 − x (exact, Sterbenz) with the coefficients read in
 //! reverse order, so that s = y/(1−y) ≤ 1 and no weight grows without bound.
 //!
 //! * n ≤ [`HORNER_MAX`]: Schumaker–Volk — Horner in s on the pre-scaled coefficients
@@ -14,35 +14,86 @@
 //! * n > [`HORNER_MAX`]: a truncated, normalised pmf sum over the window of [`window`] (a
 //!   Bernstein-inequality bound, see there): with the relative weights w_{j+1} = w_j r_j,
 //!   r_j = (n−j)/(j+1)·s, P = Σ w_j G_j / Σ w_j over the window (partition of unity makes the
-//!   normaliser free and removes any need for the absolute size of b_{n,j}). The serial
-//!   multiply chain is broken into [`STRIDE`] independent lanes: lane c holds the weights of
-//!   j ≡ c (mod STRIDE) and steps with w_{j+STRIDE} = w_j ρ_j s^STRIDE, where
-//!   ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i) is tabulated in `prepare` (correctly rounded via a
-//!   double-double quotient). No overflow, underflow or NaN for any n: all weights lie
-//!   between the window edge and the mode, i.e. within exp(±O(L)) of each other with
-//!   L = [`LN_TAIL`].
+//!   normaliser free and removes any need for the absolute size of b_{n,j}). Two kernels
+//!   compute it; both treat the window in blocks of [`STRIDE`] indices J = STRIDE·b and chain
+//!   the block weights with the tabulated lane ratio ρ_j = Π_{i<STRIDE} (n−j−i)/(j+1+i)
+//!   = C(n, j+STRIDE)/C(n, j) (correctly rounded via a double-double quotient in `prepare`;
+//!   0 once j + STRIDE > n): w_{j+STRIDE} = w_j ρ_j s^STRIDE. They differ in how much they
+//!   read per term.
 //!
-//!   **Memory layout.** The window is widened to whole blocks of [`STRIDE`] indices, and the
-//!   data of a block — its [`STRIDE`] coefficients, then its [`STRIDE`] ratios, 128 bytes on
-//!   two cache lines — is stored contiguously, twice: once forward, (G_j, ρ_j), for x ≤ ½, and
-//!   once mirrored, (G_{n−j}, ρ_j), for x > ½ (32 bytes per coefficient in all, zero-padded
-//!   past j = n). Either orientation is therefore one forward stream with no in-register
-//!   reversal, and the hot loop has no division, no branch, no bounds check and no tail. At
-//!   n = 10⁶ the window averages ≈ 6900 terms ≈ 110 kB per point (x uniform), read from L3:
-//!   the loop is bandwidth-bound there, compute-bound when the touched tables fit in L2.
+//!   **Ratio-table kernel** (HORNER_MAX < n < [`STREAM_MIN`]). The serial multiply chain is
+//!   broken into [`STRIDE`] independent lanes: lane c holds the weights of j ≡ c (mod STRIDE)
+//!   and steps with its own ρ_j, tabulated for every j. The window is widened to whole blocks
+//!   and the data of a block — its [`STRIDE`] coefficients, then its [`STRIDE`] ratios, 128
+//!   bytes on two cache lines — is stored contiguously, twice: once forward, (G_j, ρ_j), for
+//!   x ≤ ½, and once mirrored, (G_{n−j}, ρ_j), for x > ½ (32 bytes per coefficient in all,
+//!   zero-padded past j = n). Either orientation is one forward stream with no in-register
+//!   reversal, and the hot loop has no division, no branch, no bounds check and no tail: 16
+//!   bytes and ≈ 1.25 vector operations per term, compute-bound while the touched tables fit
+//!   in L2. The lane prefix weights at the block-aligned window edge are exact-ratio
+//!   products (w_lo = 1).
 //!
-//!   **Run-time dispatch (the crate's one `unsafe`).** On x86-64 the block loop also exists as
-//!   an AVX2 copy (the same always-inlined code compiled with `#[target_feature(enable =
-//!   "avx2")]`), chosen when `is_x86_feature_detected!("avx2")` (cached by std: one relaxed
-//!   atomic load) says the CPU has it; otherwise, and on every other target, the baseline
-//!   build runs. Calling a `target_feature` function needs one `unsafe` block, allowed locally
+//!   **Streamed kernel** (n ≥ [`STREAM_MIN`]). At n = 10⁶ the window averages ≈ 7000 terms per
+//!   point (x uniform), read from L3, and 16 bytes per term make the ratio-table loop
+//!   bandwidth-bound. The streamed kernel reads 9 bytes per term: per term only
+//!   h_j = 2^e G_j / D_c(J), j = J + c, D_c(J) = Π_{m<c} (J+1+m) (x-independent, correctly
+//!   rounded in `prepare`; 2^e, a power of two with max|2^e G| ∈ [1, 2), keeps G/D_c clear of
+//!   underflow and is undone exactly at the end), and per block only ρ_J. The relative weights
+//!   inside a block, E_c = C(n,J+c) s^c / C(n,J) = A_c/D_c with A_c = Π_{m<c} a_m,
+//!   a_m = (N−m)s, N = n − J, are computed on the fly by two Horner recurrences down
+//!   c = STRIDE−1..0 (no division per term): h ← h_c + a_c·h gives Σ_c G_c E_c, and
+//!   v ← P_c + a_c·v with P_c = Π_{m=c}^{STRIDE−2} d_m, d_m = J+1+m, gives Σ_c E_c = v/P_0
+//!   (one reciprocal per block, four per `vdivpd`). Four consecutive blocks form a group,
+//!   stored transposed (`h[c][k]`, block k of the group in vector lane k, then the four ρ: 288
+//!   bytes per 32 terms), so every recurrence step is one 4-wide operation; the block
+//!   weights chain through the lanes of a group as the exclusive products [1, f₀, f₀f₁,
+//!   (f₀f₁)f₂] of f = ρ·s^STRIDE and to the next group by w₀ ← w₀·((f₀f₁)(f₂f₃)). The window
+//!   is widened to whole groups (≤ 31 more terms each side, in the same cache lines; the
+//!   sum starts at the group boundary with w = 1); past j = n every contribution is exactly
+//!   0 (h = 0 there, the factor a_{n−J} = fl(N s) − fl(N s) = 0, and ρ = 0 zeroes the
+//!   following block weights). ≈ 2.2 vector operations per term: compute and bandwidth
+//!   roughly balance on the reference host. The products stay in range for n < 2^53: P_c <
+//!   (n+32)^7, A_c ≤ (n s)^c, h ≤ 2 (after the 2^e scaling), and the weights lie between the
+//!   (widened) window edge and the mode, as in the ratio-table kernel: below lo the weights
+//!   fall by the factors (j+1)(1−y)/((n−j)y) ≥ (J₀+1)/(2ny) over ≤ 31 steps from the group
+//!   start J₀; as ny < lo + 1 + t (t the window's half-width), the worst case is J₀ = 0 <
+//!   lo ≤ 31 with ny ≤ 157, a factor ≥ 1/314 per step, so the extra terms shrink the smallest
+//!   weight by at most 314^−31 > 10^−78 (tested finite and accurate to n = 10⁷).
+//!
+//!   **Error of the weights** (u = 2^−53, first order). Common to both kernels: s = y/(1−y)
+//!   is rounded once and s^STRIDE (three squarings) carries ≤ 7u; both act as a perturbation
+//!   of s by ≤ 2u relative (the sum is evaluated at a point within 2u·s of s), which moves P
+//!   by ≤ 2u·|Cov_w(j, G_j)| ≤ 2uσ max|G|, σ = √(n y(1−y)). Along the block chain, per
+//!   block: ρ (½u), ρ·s^STRIDE (u) and on average one product of the lane/group scan (the
+//!   streamed kernel: 4 ρ·s^STRIDE, 3 in-group products and w₀·(…) per four blocks) — ≤ 2.5u
+//!   per STRIDE terms in both kernels (the ratio-table lane step: ρ, ρ·s^STRIDE,
+//!   w·(ρ s^STRIDE)), i.e. ≤ 2.5u·B + 3u after B blocks. Within a block, not accumulated
+//!   along the chain: the ratio-table kernel's lane prefix weights carry ≤ 3c u ≤ 21u; the
+//!   streamed kernel's numerator weight of term c carries ≤ ½u (h) + γ₁₄ (Horner) +
+//!   Σ_{m<c} |α_m| ≤ 30u and the normaliser's ≤ 44u (P_c, P₀, 1/P₀, v·(1/P₀) add ≤ 14u), where
+//!   α_m ≤ (2 + 2m/(N−m))u is the error of fl(fl(N s) − fl(m s)) (≤ 2.3u for N ≥ 60; N ≥ 2
+//!   always holds inside the window for y ≤ ½, and the terms with small N are in the far
+//!   tail). With the summation (γ_{B/4+5}, positive weights), every weight of the numerator
+//!   and of the normaliser is exact to Δ ≤ (2.75 B + 50)u, so the computed sum P̂ of the
+//!   window satisfies |P̂ − P̃| ≤ 2Δ max|G|: with the truncation (see [`window`]) and the s
+//!   perturbation, |P̂ − P| ≤ [(5.5 B + 100 + 2σ)u + 2^−54] max|G| for the streamed kernel
+//!   (B ≈ 17.6σ/8 + 8 blocks), and the same form with 21u in place of 44u for the
+//!   ratio-table kernel. The tests check this bound against a double-double pmf sum (the
+//!   observed error is ~1e−15 relative, far below it).
+//!
+//!   **Run-time dispatch (the crate's one `unsafe`).** On x86-64 both windowed kernels also
+//!   exist as an AVX2 copy (the same always-inlined code compiled with `#[target_feature(enable
+//!   = "avx2")]`, one function for both, selected by the [`Job`] it is handed), chosen when
+//!   `is_x86_feature_detected!("avx2")` (cached by std: one relaxed atomic load) says the CPU
+//!   has it; otherwise, and on every other target, the baseline build runs. Calling a
+//!   `target_feature` function needs one `unsafe` block, allowed locally
 //!   (`#[allow(unsafe_code)]` on the private `block_sum_dispatch` only, with its SAFETY
 //!   argument: the feature was detected at run time). Both copies perform the same IEEE
 //!   operations in the same order per lane — Rust never contracts a·b + c into an FMA and no
-//!   `mul_add` is used — so the results are bit-identical (tested on many x at n = 161, 1000,
-//!   10⁵). The per-lane accumulators leave the loop through `std::hint::black_box` and the
-//!   weight sum adds w_{c ⊕ STRIDE/2}: both only steer LLVM's code generation (see
-//!   `block_sum`), neither changes a result.
+//!   `mul_add` is used — so the results are bit-identical (tested on many x for both kernels
+//!   at n = 161, 1000, 10⁵ and 10⁶). The per-lane accumulators leave the loops through
+//!   `std::hint::black_box` and the ratio-table weight sum adds w_{c ⊕ STRIDE/2}: both only
+//!   steer LLVM's code generation (see `block_sum`), neither changes a result.
 
 /// Largest degree evaluated by the Horner (Schumaker–Volk) scheme.
 pub const HORNER_MAX: usize = 160;

@@ -324,3 +324,37 @@ fn window_is_block_aligned() {
         }
     }
 }
+
+/// n = 10⁷ (beyond the 10⁶): finite and within the bound for windows starting at
+/// j = 0 (n y ≪ 1), just above it (n y ≈ 130, 145: 0 < lo < 32 and the group widening reaches
+/// down to j = 0, the worst case of the module doc) and wide (y up to ½, both orientations).
+#[test]
+fn streamed_kernel_at_ten_million() {
+    let n = 10_000_000;
+    let [smooth, rough] = smooth_and_rough(n);
+    let nf = n as f64;
+    let xs = [
+        1e-3 / nf,
+        30.0 / nf,
+        100.0 / nf,
+        130.0 / nf,
+        145.0 / nf,
+        157.0 / nf,
+        200.0 / nf,
+        1e4 / nf,
+        0.3,
+        0.5,
+        1.0 - 120.0 / nf,
+        1.0 - 1e-3 / nf,
+    ];
+    for g in [smooth, rough] {
+        let p = BernsteinEval::new(g.clone());
+        assert!(p.is_streamed());
+        for &x in &xs {
+            let (got, want) = (p.eval(x), dd_pmf_sum(&g, x));
+            let tol = stream_bound(&g, x, false);
+            assert!(got.is_finite(), "x = {x:e}");
+            assert!((got - want).abs() <= tol, "x = {x:e}: {got:e} vs {want:e}");
+        }
+    }
+}

@@ -71,11 +71,12 @@
 //!   along the chain: the ratio-table kernel's lane prefix weights carry ≤ 3c u ≤ 21u; the
 //!   streamed kernel's numerator weight of term c carries ≤ ½u (h) + γ₁₄ (Horner) +
 //!   Σ_{m<c} |α_m| ≤ 30u and the normaliser's ≤ 44u (P_c, P₀, 1/P₀, v·(1/P₀) add ≤ 14u), where
-//!   α_m ≤ (2 + 2m/(N−m))u is the error of fl(fl(N s) − fl(m s)) (≤ 2.3u for N ≥ 60; N ≥ 2
-//!   always holds inside the window for y ≤ ½, and the terms with small N are in the far
-//!   tail). With the summation (γ_{B/4+5}, positive weights), every weight of the numerator
-//!   and of the normaliser is exact to Δ ≤ (2.75 B + 50)u, so the computed sum P̂ of the
-//!   window satisfies |P̂ − P̃| ≤ 2Δ max|G|: with the truncation (see [`window`]) and the s
+//!   α_m ≤ (2 + 2m/(N−m))u is the error of fl(fl(N s) − fl(m s)) (≤ 2.3u for N ≥ 60, which
+//!   holds over the whole summed range for n ≥ STREAM_MIN, where N ≥ n/2 − t − 40 > 7·10⁴;
+//!   at the small n where tests force this kernel, terms with small N lie beyond the window,
+//!   in the dropped tail). With the summation (γ_{B/4+5}, positive weights), every weight of
+//!   the numerator and of the normaliser is exact to Δ ≤ (2.75 B + 50)u, so the computed sum
+//!   P̂ of the window satisfies |P̂ − P̃| ≤ 2Δ max|G|: with the truncation (see [`window`]) and the s
 //!   perturbation, |P̂ − P| ≤ [(5.5 B + 100 + 2σ)u + 2^−54] max|G| for the streamed kernel
 //!   (B ≈ 17.6σ/8 + 8 blocks), and the same form with 21u in place of 44u for the
 //!   ratio-table kernel. The tests check this bound against a double-double pmf sum (the

@@ -47,7 +47,9 @@
 //!   stored transposed (`h[c][k]`, block k of the group in vector lane k, then the four ρ: 288
 //!   bytes per 32 terms), so every recurrence step is one 4-wide operation; the block
 //!   weights chain through the lanes of a group as the exclusive products [1, f₀, f₀f₁,
-//!   (f₀f₁)f₂] of f = ρ·s^STRIDE and to the next group by w₀ ← w₀·((f₀f₁)(f₂f₃)). The window
+//!   (f₀f₁)f₂] of f = ρ·s^STRIDE and to the next group by w₀ ← w₀·((f₀f₁)(f₂f₃)); the two
+//!   halves of the window run as two such chains side by side (more loads in flight), the
+//!   upper one scaled at the end by the lower one's final w₀. The window
 //!   is widened to whole groups (≤ 31 more terms each side, in the same cache lines; the
 //!   sum starts at the group boundary with w = 1); past j = n every contribution is exactly
 //!   0 (h = 0 there, the factor a_{n−J} = fl(N s) − fl(N s) = 0, and ρ = 0 zeroes the
@@ -67,7 +69,8 @@
 //!   block: ρ (½u), ρ·s^STRIDE (u) and on average one product of the lane/group scan (the
 //!   streamed kernel: 4 ρ·s^STRIDE, 3 in-group products and w₀·(…) per four blocks) — ≤ 2.5u
 //!   per STRIDE terms in both kernels (the ratio-table lane step: ρ, ρ·s^STRIDE,
-//!   w·(ρ s^STRIDE)), i.e. ≤ 2.5u·B + 3u after B blocks. Within a block, not accumulated
+//!   w·(ρ s^STRIDE)), i.e. ≤ 2.5u·B + 3u after B blocks (+u in the streamed kernel's upper
+//!   half for its scaling by the lower half's final w₀). Within a block, not accumulated
 //!   along the chain: the ratio-table kernel's lane prefix weights carry ≤ 3c u ≤ 21u; the
 //!   streamed kernel's numerator weight of term c carries ≤ ½u (h) + γ₁₄ (Horner) +
 //!   Σ_{m<c} |α_m| ≤ 30u and the normaliser's ≤ 44u (P_c, P₀, 1/P₀, v·(1/P₀) add ≤ 14u), where
@@ -75,9 +78,9 @@
 //!   holds over the whole summed range for n ≥ STREAM_MIN, where N ≥ n/2 − t − 40 > 7·10⁴;
 //!   at the small n where tests force this kernel, terms with small N lie beyond the window,
 //!   in the dropped tail). With the summation (γ_{B/4+5}, positive weights), every weight of
-//!   the numerator and of the normaliser is exact to Δ ≤ (2.75 B + 50)u, so the computed sum
+//!   the numerator and of the normaliser is exact to Δ ≤ (2.75 B + 52)u, so the computed sum
 //!   P̂ of the window satisfies |P̂ − P̃| ≤ 2Δ max|G|: with the truncation (see [`window`]) and the s
-//!   perturbation, |P̂ − P| ≤ [(5.5 B + 100 + 2σ)u + 2^−54] max|G| for the streamed kernel
+//!   perturbation, |P̂ − P| ≤ [(5.5 B + 104 + 2σ)u + 2^−54] max|G| for the streamed kernel
 //!   (B ≈ 17.6σ/8 + 8 blocks), and the same form with 21u in place of 44u for the
 //!   ratio-table kernel. The tests check this bound against a double-double pmf sum (the
 //!   observed error is ~1e−15 relative, far below it).

@@ -162,17 +162,17 @@ fn mul_scalar(a: Lanes, b: f64) -> Lanes {
 /// the next group. Past j = n every contribution is exactly 0: h = 0 there, the factor
 /// a_{n−J} is exactly 0 (fl(N s) − fl(N s)), and ρ = 0 zeroes the following block weights.
 ///
+/// The groups are split into two halves streamed side by side (one [`Chain`] each, stepped
+/// alternately): twice the independent loads and arithmetic in flight, which measured ≈ 6 %
+/// faster at n = 10⁶ than one stream (four streams were slower: register spills). The upper
+/// half's weights are relative to its own first block; its sums are scaled at the end by
+/// the lower half's final w₀, which is that block's weight (one more rounding).
+///
 /// Always inlined, so that each caller (the baseline build and the AVX2 copy of
 /// `block_sum_dispatch`) gets its own code for the same IEEE operations in the same order per
 /// lane; the accumulators pass through `black_box` as in [`super::block_sum`].
 #[inline(always)]
 pub(super) fn group_sum(groups: &[Group], j0: usize, n: usize, s: f64) -> f64 {
-    let mut nv: Lanes = [0.0; GROUP];
-    let mut dv: Lanes = [0.0; GROUP];
-    for k in 0..GROUP {
-        nv[k] = n as f64 - (j0 + STRIDE * k) as f64;
-        dv[k] = (j0 + STRIDE * k + 1) as f64;
-    }
     let mut cs = [0.0; STRIDE];
     for (c, cc) in cs.iter_mut().enumerate() {
         *cc = c as f64 * s;
@@ -181,40 +181,91 @@ pub(super) fn group_sum(groups: &[Group], j0: usize, n: usize, s: f64) -> f64 {
     for _ in 0..STRIDE.trailing_zeros() {
         sp *= sp;
     }
-    let mut w0 = 1.0_f64;
-    let mut num: Lanes = [0.0; GROUP];
-    let mut den: Lanes = [0.0; GROUP];
-    for grp in groups {
-        let ns = mul_scalar(nv, s);
+    let k = Consts { s, sp, cs };
+    let half = groups.len() / 2;
+    let (lower, upper) = groups.split_at(half);
+    let mut a = Chain::new(j0, n);
+    let mut b = Chain::new(j0 + half * GROUP_TERMS, n);
+    for (ga, gb) in lower.iter().zip(upper) {
+        a.step(ga, &k);
+        b.step(gb, &k);
+    }
+    if let Some(last) = upper.get(half) {
+        b.step(last, &k);
+    }
+    let (a_num, a_den, b_num, b_den) = std::hint::black_box((a.num, a.den, b.num, b.den));
+    let (mut tn, mut td, mut un, mut ud) = (0.0, 0.0, 0.0, 0.0);
+    for k in 0..GROUP {
+        tn += a_num[k];
+        td += a_den[k];
+        un += b_num[k];
+        ud += b_den[k];
+    }
+    (tn + a.w0 * un) / (td + a.w0 * ud)
+}
+
+/// Per-call constants of [`group_sum`].
+struct Consts {
+    s: f64,
+    sp: f64,
+    cs: [f64; STRIDE],
+}
+
+/// The running state of one stream of groups: N and d_0 = J+1 per lane (exact integers), the
+/// first block weight w₀ of the next group and the per-lane sums.
+struct Chain {
+    nv: Lanes,
+    dv: Lanes,
+    w0: f64,
+    num: Lanes,
+    den: Lanes,
+}
+
+impl Chain {
+    /// The state at the group whose first block starts at j (w₀ = 1).
+    #[inline(always)]
+    fn new(j: usize, n: usize) -> Self {
+        let mut nv: Lanes = [0.0; GROUP];
+        let mut dv: Lanes = [0.0; GROUP];
+        for k in 0..GROUP {
+            nv[k] = n as f64 - (j + STRIDE * k) as f64;
+            dv[k] = (j + STRIDE * k + 1) as f64;
+        }
+        Self {
+            nv,
+            dv,
+            w0: 1.0,
+            num: [0.0; GROUP],
+            den: [0.0; GROUP],
+        }
+    }
+
+    /// One group: the two Horner recurrences, the lane weights, the sums, the chain.
+    #[inline(always)]
+    fn step(&mut self, grp: &Group, k: &Consts) {
+        let ns = mul_scalar(self.nv, k.s);
         let mut h = grp.h[STRIDE - 1];
         let mut p: Lanes = [1.0; GROUP];
         let mut v: Lanes = [1.0; GROUP];
         for c in (0..STRIDE - 1).rev() {
-            let a = sub_scalar(ns, cs[c]);
-            p = mul(p, add_scalar(dv, c as f64));
+            let a = sub_scalar(ns, k.cs[c]);
+            p = mul(p, add_scalar(self.dv, c as f64));
             h = add(grp.h[c], mul(a, h));
             v = add(p, mul(a, v));
         }
         let mut r: Lanes = [0.0; GROUP];
-        for k in 0..GROUP {
-            r[k] = 1.0 / p[k];
+        for l in 0..GROUP {
+            r[l] = 1.0 / p[l];
         }
-        let f = mul_scalar(grp.rho, sp);
+        let f = mul_scalar(grp.rho, k.sp);
         let f01 = f[0] * f[1];
-        let lane_w = mul_scalar([1.0, f[0], f01, f01 * f[2]], w0);
-        num = add(num, mul(lane_w, h));
-        den = add(den, mul(lane_w, mul(v, r)));
-        w0 *= f01 * (f[2] * f[3]);
-        nv = sub_scalar(nv, GROUP_TERMS as f64);
-        dv = add_scalar(dv, GROUP_TERMS as f64);
+        let lane_w = mul_scalar([1.0, f[0], f01, f01 * f[2]], self.w0);
+        self.num = add(self.num, mul(lane_w, h));
+        self.den = add(self.den, mul(lane_w, mul(v, r)));
+        self.w0 *= f01 * (f[2] * f[3]);
+        self.nv = sub_scalar(self.nv, GROUP_TERMS as f64);
+        self.dv = add_scalar(self.dv, GROUP_TERMS as f64);
     }
-    let (num, den) = std::hint::black_box((num, den));
-    let (mut tn, mut td) = (0.0, 0.0);
-    for k in 0..GROUP {
-        tn += num[k];
-        td += den[k];
-    }
-    tn / td
 }
 
 #[cfg(test)]

@@ -155,7 +155,7 @@ fn dd_pmf_sum(g: &[f64], x: f64) -> f64 {
 
 /// The module doc's bound on |P̂ − P| for the streamed kernel at x, over the group-widened
 /// window of `window` (B blocks) or, with `all`, over every block:
-/// [(5.5 B + 100 + 2σ) u + 2^−54] · max|G|, u = 2^−53, σ = √(n y (1−y)).
+/// [(5.5 B + 104 + 2σ) u + 2^−54] · max|G|, u = 2^−53, σ = √(n y (1−y)).
 fn stream_bound(g: &[f64], x: f64, all: bool) -> f64 {
     let n = g.len() - 1;
     let y = x.min(1.0 - x);
@@ -168,7 +168,7 @@ fn stream_bound(g: &[f64], x: f64, all: bool) -> f64 {
     let sigma = (n as f64 * y * (1.0 - y)).sqrt();
     let u = f64::EPSILON / 2.0;
     let gmax = g.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    ((5.5 * blocks as f64 + 100.0 + 2.0 * sigma) * u + 2f64.powi(-54)) * gmax
+    ((5.5 * blocks as f64 + 104.0 + 2.0 * sigma) * u + 2f64.powi(-54)) * gmax
 }
 
 /// Deterministic "random" points (a 64-bit LCG, fixed seed) plus points near 0, ½ and 1.

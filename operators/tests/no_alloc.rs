@@ -41,6 +41,8 @@ fn evaluation_paths_do_not_allocate() {
     let specs = [
         OperatorSpec::bks_paper(),
         OperatorSpec::Bk { n: 5000 },
+        // the streamed windowed kernel (n ≥ 150 000)
+        OperatorSpec::Bk { n: 200_000 },
         OperatorSpec::QBk { n: 30, q: 0.7 },
         OperatorSpec::Stancu {
             n: 10,

@@ -433,6 +433,8 @@ impl Operator {
 /// P(|K − nx| ≥ t) ≤ 2 exp(−t²/(2(n x(1−x) + t/3))), with t solving the exponent = L = 56 ln 2,
 /// then widened to whole blocks of 8 indices (lo down to a multiple of 8, hi to the end of its
 /// block, at most n), which only adds terms. Returns (lo, hi) in mirrored indices for x > ½.
+/// (For n ≥ 150 000 the streamed kernel sums whole groups of 32 indices containing this
+/// window: up to 31 more terms on each side, again only adding terms.)
 pub fn significant_window(n: usize, x: f64) -> (usize, usize) {
     crate::eval::window(n, x.min(1.0 - x))
 }

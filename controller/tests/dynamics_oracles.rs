@@ -294,16 +294,17 @@ fn arb_chain(n: usize) -> impl Strategy<Value = Model> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    #![proptest_config(ProptestConfig::with_cases(128))]
 
-    /// Random chains (general and snapped twists): CRBA columns = RNEA unit accelerations and
+    /// Random chains (general and snapped twists) of every length 1..=8 (each DOF has its own
+    /// compiled copy of the kernels): CRBA columns = RNEA unit accelerations and
     /// forward ∘ inverse = identity.
     #[test]
     fn random_chain_crba_equals_rnea_columns(
-        m in arb_chain(6),
-        (q, qd, qdd) in arb_state(6),
+        (m, (q, qd, qdd)) in (1usize..=8).prop_flat_map(|n| (arb_chain(n), arb_state(n))),
     ) {
-        let n = 6;
+        let n = m.dof();
+        prop_assert_eq!(q.len(), n);
         crba_columns_equal_rnea(&m, &q)?;
         let mut d = Data::new(&m);
         let mm = mat(&m, &mut d, &q);

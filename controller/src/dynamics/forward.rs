@@ -40,13 +40,14 @@ fn ldlt_n<const N: usize>(
     a: &mut [[f64; MAX_DOF]; MAX_DOF],
     what: &'static str,
 ) -> Result<[f64; MAX_DOF], Error> {
+    let n = N.min(MAX_DOF);
     let mut inv = [0.0; MAX_DOF];
     let mut c = [0.0; MAX_DOF];
     // Constant trip counts with the triangular bounds as conditions: the loops unroll fully
     // (same operations, same order as the triangular loops).
-    for j in 0..N.min(MAX_DOF) {
+    for j in 0..n {
         let mut d = a[j][j];
-        for k in 0..N.min(MAX_DOF) {
+        for k in 0..n {
             if k < j {
                 c[k] = a[j][k] * a[k][k]; // L_jk D_k
                 d -= a[j][k] * c[k];
@@ -62,10 +63,10 @@ fn ldlt_n<const N: usize>(
         a[j][j] = d;
         let r = 1.0 / d;
         inv[j] = r;
-        for i in 0..N.min(MAX_DOF) {
+        for i in 0..n {
             if i > j {
                 let mut s = a[i][j];
-                for k in 0..N.min(MAX_DOF) {
+                for k in 0..n {
                     if k < j {
                         s -= a[i][k] * c[k];
                     }

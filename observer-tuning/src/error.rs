@@ -11,6 +11,18 @@ pub enum Error {
         /// The rejected λ.
         value: f64,
     },
+    /// The tracking index is so small that s = 1 − u is within half an ulp of 1: the f64 nearest
+    /// to s is 1.0, so s ∈ (0, 1) cannot be returned (SPEC §3; u itself is available from
+    /// [`crate::s_lambda::one_minus_s_from_tracking_index`]).
+    #[error("tracking_index = {value:e} is out of range; allowed: λ ≥ {min:e} (here 1 − s = {one_minus_s:e}, so s rounds to 1 in f64)")]
+    TrackingIndexBelowResolution {
+        /// The rejected λ.
+        value: f64,
+        /// [`crate::s_lambda::MIN_TRACKING_INDEX`].
+        min: f64,
+        /// u = 1 − s for this λ (to ≤ 2ε relative).
+        one_minus_s: f64,
+    },
     /// The design parameter s = √(1−α) of (52) must lie in the open interval (0, 1).
     #[error("s = {value} is out of range; allowed: 0 < s < 1")]
     S {

@@ -1,7 +1,7 @@
 //! The one-knob α-β-γ gains (49), (51), (52).
 
 use crate::error::{Error, Result};
-use crate::s_lambda::{check_lambda, check_s, solve_s};
+use crate::s_lambda::{check_lambda, check_resolution, check_s, solve_su};
 
 /// Validated observer gains of the α-β-γ observer (SPEC §3).
 ///
@@ -16,6 +16,7 @@ use crate::s_lambda::{check_lambda, check_s, solve_s};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gains {
     s: f64,
+    one_minus_s: f64,
     dt: f64,
     alpha: f64,
     beta: f64,
@@ -38,9 +39,11 @@ impl Gains {
     pub fn from_s(s: f64, dt: f64) -> Result<Self> {
         let s = check_s(s)?;
         let dt = check_dt(dt)?;
+        // Exact for s ≥ ½ (Sterbenz); one rounding (≤ ε/2 relative, u > ½) otherwise.
         let u = 1.0 - s;
         Ok(Self {
             s,
+            one_minus_s: u,
             dt,
             // (1−s)(1+s) rather than 1−s², which loses digits as s → 1.
             alpha: u * (1.0 + s),
@@ -51,20 +54,42 @@ impl Gains {
 
     /// Gains from the tracking index λ (50) via s = s(λ) (SPEC §3, [`crate::s_from_tracking_index`]).
     ///
-    /// Errors: [`Error::TrackingIndex`] unless λ is finite and > 0; [`Error::SampleTime`] unless T
-    /// is finite and > 0.
+    /// The solver returns s **and** u = 1 − s, each to ≤ 2ε relative error (the smaller one is its
+    /// primary unknown), and the gains are formed without the cancellation 1 − s:
+    /// α = u(1+s), β = 2u², γ = λs/2 (= (1−s)³/(1+s) by (51)–(52)). Error bounds (ε = 2^-52,
+    /// each rounding ≤ ε/2 relative): α ≤ 2ε, β ≤ 2.5ε, γ ≤ 1.5ε — all below 1e-15 for every
+    /// accepted λ (tested against 60-digit mpmath values on [1e-12, 1e12] and beyond). Forming
+    /// them from u = 1 − s after rounding s, as before, cost ε/(1−s) (γ: 8.7e-13 at λ = 1.6e-12).
+    ///
+    /// Errors: [`Error::TrackingIndex`] unless λ is finite and > 0;
+    /// [`Error::TrackingIndexBelowResolution`] if λ < [`crate::s_lambda::MIN_TRACKING_INDEX`]
+    /// (s would round to 1); [`Error::SampleTime`] unless T is finite and > 0.
     pub fn from_tracking_index(lambda: f64, dt: f64) -> Result<Self> {
         let lambda = check_lambda(lambda)?;
         let dt = check_dt(dt)?;
-        let s = solve_s(lambda);
-        // solve_s returns a value in the open bracket (0, 1) for every λ > 0 representable in f64
-        // whose root is not within one ulp of 0 or 1; check rather than assume.
-        Self::from_s(s, dt)
+        let (s, u) = solve_su(lambda);
+        check_resolution(lambda, u)?;
+        // λ ≥ MIN_TRACKING_INDEX puts s in (0, 1); check rather than assume.
+        let s = check_s(s)?;
+        Ok(Self {
+            s,
+            one_minus_s: u,
+            dt,
+            alpha: u * (1.0 + s),
+            beta: 2.0 * u * u,
+            gamma: 0.5 * lambda * s,
+        })
     }
 
     /// The design parameter s = √(1−α) (52), in (0, 1).
     pub fn s(&self) -> f64 {
         self.s
+    }
+
+    /// u = 1 − s (52), to ≤ 2ε relative error: from the solver for [`Gains::from_tracking_index`]
+    /// (not from the rounded s, which would cost ε/u), exact for [`Gains::from_s`] with s ≥ ½.
+    pub fn one_minus_s(&self) -> f64 {
+        self.one_minus_s
     }
 
     /// The sampling period T (s) of (49).

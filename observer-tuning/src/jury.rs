@@ -64,12 +64,53 @@ pub fn jury_stable_gains(alpha: f64, beta: f64, gamma: f64) -> Result<bool> {
     jury_stable(&characteristic_polynomial(alpha, beta, gamma)?)
 }
 
+/// Jury's test for the one-knob design with parameter s (SPEC §3), **decided on the factored
+/// form** of the corrected (54): R(z) = −(z − s)·Q(z), Q(z) = (1+s)z² + (s²−6s+1)z + s(1+s).
+/// Any finite s (the stability region is found, not assumed).
+///
+/// The conditions are Jury's for each factor: |s| < 1 for z − s, and for the quadratic with
+/// a₂ = 1+s > 0 (degree-2 table) Q(1) > 0, Q(−1) > 0, |a₀| < a₂, with Q(1) = 2(1−s)²,
+/// Q(−1) = 8s and a₂ − |a₀| = (1+s)(1−|s|) written as products. For 1+s < 0 the table on −Q
+/// fails at −Q(1) = −2(1−s)² < 0; s = −1 puts a root at infinity (R's degree drops): unstable.
+///
+/// **Why the factored form.** On the expanded det(zI − (I−KH)F) the table's decisive entries are
+/// differences of O(1) coefficients that must come out as small as Q(1) = 2(1−s)² ≈ 2λ^{2/3} —
+/// the three poles crowd toward z = 1 as λ → 0 — so the expanded test answered `false` at 5 of
+/// 121 λ in [1.26e-12, 2e-12] and at every λ ≤ 1e-13 although 0 < s < 1. Here every condition
+/// is the sign of a product of f64 factors whose own signs are exact (1 − s is exact for
+/// s ∈ [½, 2] and nonzero for s ≠ 1; (1−s)² ≥ 2^-106 cannot underflow), so the verdict is exact
+/// for every f64 s. Rooting instead (poles with error bounds) would be a second copy of the
+/// closed-form/eigenvalue checks, and undecidable exactly where a pole is within its bound of
+/// the circle. Tested against 60-digit mpmath root moduli around every boundary point
+/// (`tests/ref/jury_s.txt`). Errors: [`Error::NonFinite`].
+pub fn jury_stable_s(s: f64) -> Result<bool> {
+    if !s.is_finite() {
+        return Err(Error::NonFinite {
+            parameter: "s",
+            value: s,
+        });
+    }
+    let a2 = 1.0 + s;
+    if a2 == 0.0 {
+        return Ok(false);
+    }
+    let u = 1.0 - s;
+    // Signs of Q(1), Q(−1), a₂ − |a₀| after normalising to a₂ > 0 (σ = sign a₂).
+    let sigma = a2.signum();
+    let q_at_1 = sigma * 2.0 * u * u;
+    let q_at_m1 = sigma * 8.0 * s;
+    let a2_minus_a0 = a2.abs() * (1.0 - s.abs());
+    let real_factor = s.abs() < 1.0;
+    Ok(real_factor && q_at_1 > 0.0 && q_at_m1 > 0.0 && a2_minus_a0 > 0.0)
+}
+
 /// The stability region of the one-knob design: the open interval (0, 1) of s (SPEC §3, claim
 /// C6). A design is stable iff `STABLE_S_INTERVAL.0 < s < STABLE_S_INTERVAL.1`.
 pub const STABLE_S_INTERVAL: (f64, f64) = (0.0, 1.0);
 
 /// `true` iff the one-knob design with this s has all poles strictly inside the unit circle,
-/// i.e. 0 < s < 1 (SPEC §3). Any f64 accepted (NaN → false).
+/// i.e. 0 < s < 1 (SPEC §3, claim C6: the verdict of [`jury_stable_s`], derived there). Any f64
+/// accepted (NaN → false).
 pub fn s_is_stable(s: f64) -> bool {
     s > STABLE_S_INTERVAL.0 && s < STABLE_S_INTERVAL.1
 }

@@ -5,10 +5,10 @@
 //! | module | what | equations |
 //! |---|---|---|
 //! | [`gains`] | [`Gains`] from s ∈ (0, 1) or from λ > 0, K = [α, β/T, 2γ/T²] | (49), (51), (52) |
-//! | [`s_lambda`] | s ↔ λ, stable for every λ > 0; the paper's Cardano form as reference | (50), (53) |
+//! | [`s_lambda`] | s ↔ λ and u = 1 − s ↔ λ, to 2ε for every λ > 0; the paper's Cardano form as reference | (50), (53) |
 //! | [`poles`] | closed form, eigenvalues of (I−KH)F, roots of the corrected (54) | (54) |
 //! | [`eigen3`] | allocation-free 3×3 real Schur (Francis QR) kernel for the eigenvalue route | |
-//! | [`jury`] | Jury's test for any (α, β, γ); the stability region 0 < s < 1 | |
+//! | [`jury`] | Jury's test for any (α, β, γ), and on the factored (54) for s (exact near z = 1); the stability region 0 < s < 1 | |
 //! | [`transfer`] | θ̂/θ (55), ω̂/θ, â/θ, filtered and predicted; 1 − G_θ = s²(z−1)³/D | (55) |
 //! | [`riccati`] | the steady-state Kalman gain of the constant-acceleration model = K | (50) |
 //! | [`variance`] | noise variance-reduction factors | |
@@ -47,7 +47,7 @@ pub mod variance;
 
 pub use error::{Error, Result};
 pub use gains::Gains;
-pub use jury::{jury_stable, jury_stable_gains, s_is_stable, STABLE_S_INTERVAL};
+pub use jury::{jury_stable, jury_stable_gains, jury_stable_s, s_is_stable, STABLE_S_INTERVAL};
 pub use observer::AbgObserver;
 pub use poles::{
     balanced_transition_matrix, characteristic_polynomial, characteristic_polynomial_54,
@@ -56,8 +56,8 @@ pub use poles::{
 };
 pub use riccati::{kalman_gain_for_tracking_index, steady_state_kalman_gain, KalmanSteadyState};
 pub use s_lambda::{
-    s_from_tracking_index, s_from_tracking_index_paper, tracking_index_from_s,
-    PAPER_FORMULA_MAX_LAMBDA,
+    one_minus_s_from_tracking_index, s_from_tracking_index, s_from_tracking_index_paper,
+    tracking_index_from_s, MIN_TRACKING_INDEX, PAPER_FORMULA_MAX_LAMBDA,
 };
 pub use transfer::TransferFunction;
 pub use variance::{variance_reduction, VarianceReduction};

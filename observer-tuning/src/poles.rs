@@ -17,7 +17,6 @@
 use crate::eigen3::eigenvalues_3x3;
 use crate::error::{Error, Result};
 use crate::gains::Gains;
-use crate::jury::jury_stable;
 use nalgebra::{Complex, Matrix3};
 
 /// A complex number (re, im) in f64.
@@ -351,14 +350,15 @@ pub struct PoleVerification {
     pub max_discrepancy: f64,
     /// max |z| over the closed-form poles.
     pub spectral_radius: f64,
-    /// Jury's test on det(zI − (I−KH)F) ([`crate::jury_stable`]).
+    /// Jury's test on the factored (54) ([`crate::jury_stable_s`]; exact for every s, where the
+    /// expanded det(zI − (I−KH)F) loses the verdict near z = 1 as λ → 0).
     pub jury_stable: bool,
 }
 
 /// Verifies the poles of a design three ways and runs Jury's test (SPEC §3): closed form
 /// ([`closed_form_poles`]), eigenvalues of (I − KH)F ([`eigenvalue_poles`], the 3×3 kernel),
-/// roots of the corrected (54) ([`polynomial_poles`]), Jury on det(zI − (I−KH)F)
-/// ([`characteristic_polynomial`]). No allocation.
+/// roots of the corrected (54) ([`polynomial_poles`]), Jury on the factored (54)
+/// ([`crate::jury_stable_s`]). No allocation.
 pub fn verify_poles(gains: &Gains) -> PoleVerification {
     let closed = closed_form_poles(gains.s()).unwrap_or([C64::new(f64::NAN, f64::NAN); 3]);
     let eig = eigenvalue_poles(gains);
@@ -372,14 +372,12 @@ pub fn verify_poles(gains: &Gains) -> PoleVerification {
         .map(|z| z.norm_sqr())
         .fold(0.0, f64::max)
         .sqrt();
-    let poly = characteristic_polynomial(gains.alpha(), gains.beta(), gains.gamma())
-        .unwrap_or([1.0, 0.0, 0.0, 0.0]);
     PoleVerification {
         closed_form: closed,
         eigenvalues: eig,
         polynomial_roots: roots,
         max_discrepancy: disc,
         spectral_radius: radius,
-        jury_stable: jury_stable(&poly).unwrap_or(false),
+        jury_stable: crate::jury::jury_stable_s(gains.s()).unwrap_or(false),
     }
 }

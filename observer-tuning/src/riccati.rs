@@ -10,13 +10,24 @@
 //! Solved in the dimensionless state [θ, Tω, T²a/2]/σ_v, where `F′ = [[1,1,1],[0,1,2],[0,0,1]]`,
 //! Γ′σ_w = λ·[½, 1, ½] and R = 1, by the structure-preserving doubling algorithm (SDA; Chu, Fan &
 //! Lin 2005), which converges quadratically. nalgebra only; no other linear-algebra dependency.
+//!
+//! **Range.** The cross-check is sharp for small and moderate λ (measured against 60-digit
+//! values: ≤ 5.5e-14 relative for λ ∈ [1e-12, 1], tests/riccati.rs). For large λ,
+//! P ≈ λ²·ggᵀ/4 and the gains' departures from the deadbeat limit [1, 2, 1] (≈ 8/λ) sit in parts
+//! of P of relative size 1/λ, so rounding costs ~ελ in the gains; above λ ≈ 1e8 (8/λ < 4ελ) this
+//! formulation cannot resolve them, and near λ ≈ 2.5e8 the doubling no longer settles and
+//! reports [`Error::RiccatiNotConverged`]. (Until issue 16 it stopped there after one
+//! iteration, during the transient in which the changes start below the tolerance and double,
+//! and returned the deadbeat gain, wrong by 8/λ.)
 
 use crate::error::{Error, Result};
 use crate::gains::check_dt;
 use crate::s_lambda::check_lambda;
 use nalgebra::{Matrix3, Vector3};
 
-/// SDA stops when the relative change of P (Frobenius) falls below this.
+/// SDA stops when the relative change of P (Frobenius) falls below this — at an iteration
+/// after the first whose change is not larger than the previous one (see
+/// [`kalman_gain_for_tracking_index`]).
 pub const RICCATI_TOLERANCE: f64 = 1e-15;
 /// SDA iteration cap; each iteration squares the convergence factor, so 64 doublings reach
 /// ρ^(2⁶⁴) for any stable closed loop.
@@ -67,6 +78,7 @@ pub fn kalman_gain_for_tracking_index(lambda: f64, dt: f64) -> Result<KalmanStea
     let mut x = q;
     let id = Matrix3::identity();
     let mut change = f64::INFINITY;
+    let mut previous = f64::INFINITY;
     for it in 1..=RICCATI_MAX_ITERATIONS {
         let w = (id + gg * x)
             .try_inverse()
@@ -86,7 +98,14 @@ pub fn kalman_gain_for_tracking_index(lambda: f64, dt: f64) -> Result<KalmanStea
         if !change.is_finite() {
             break;
         }
-        if change <= RICCATI_TOLERANCE {
+        // A small change alone is not convergence: for large λ the doubling first goes through
+        // a transient whose changes *double* each iteration from far below the tolerance (at
+        // λ = 1.6e8: 8.8e-16, 1.9e-14, 3.5e-14, … 2.3e-8, then quadratic decay to 0 at
+        // iteration 28); stopping at iteration 1 gave gains wrong by 5e-8 (issue 16). So also
+        // require a change no larger than the previous one, i.e. the decaying phase.
+        let decaying = change <= previous;
+        previous = change;
+        if it > 1 && decaying && change <= RICCATI_TOLERANCE {
             let k = x.column(0) / (x[(0, 0)] + 1.0);
             let kd = [k[0], k[1], k[2]];
             return Ok(KalmanSteadyState {

@@ -10,10 +10,16 @@
 //! p(1) = 2λ > 0, so for every λ > 0 it has exactly one root in (0, 1); by the implicit-function
 //! theorem ds/dλ = −s(1+s)/p′(s) < 0, so s decreases strictly in λ.
 //!
-//! [`s_from_tracking_index`] solves it by Halley's iteration on the second form
-//! λ·s(1+s) − 2(1−s)³, whose two terms are evaluated without cancellation, from a starting guess
-//! exact in both asymptotic regimes, with a bracketed Newton/bisection fallback. [`s_from_tracking_index_paper`] is the paper's Cardano formula (53), kept as a
-//! reference implementation.
+//! In u = 1 − s the same cubic reads q(u) = 2u³ − λ(1−u)(2−u), increasing on [0, 1].
+//! [`s_from_tracking_index`] and [`one_minus_s_from_tracking_index`] solve whichever of the two
+//! is small (s for λ ≥ 1/3, u below) by Halley's iteration on these cancellation-free forms, from
+//! a starting guess exact in both asymptotic regimes, finish with one Newton step whose residual
+//! is evaluated in double-double arithmetic, and get the other variable by one subtraction, so
+//! both s and u are right to ≤ 2ε for every λ > 0 (see `solve_su`); a bracketed Newton/bisection
+//! fallback guards the iteration. Below [`MIN_TRACKING_INDEX`] ≈ 1.71e-49, s rounds to 1.0 in
+//! f64: s is then refused with a typed error, and u (≈ λ^{1/3}) is still returned by
+//! [`one_minus_s_from_tracking_index`]. [`s_from_tracking_index_paper`] is the paper's Cardano
+//! formula (53), kept as a reference implementation.
 
 use crate::error::{Error, Result};
 
@@ -48,44 +54,142 @@ pub fn tracking_index_from_s(s: f64) -> Result<f64> {
     Ok(2.0 * u * u * u / (s * (1.0 + s)))
 }
 
+/// The smallest tracking index [`s_from_tracking_index`] and [`crate::Gains::from_tracking_index`]
+/// accept, ≈ 1.71e-49: below it 1 − s < 2^-54 (half an ulp of 1), so the f64 nearest to s is 1.0
+/// and "s ∈ (0, 1)" cannot be returned; [`one_minus_s_from_tracking_index`] still gives u = 1 − s.
+///
+/// It is λ(u) = 2u³/((1−u)(2−u)) at u = 2^-54·(1 + 2^-48), rounded (mpmath, 60 digits:
+/// 1.710569414459023587…e-49); the exact threshold u = 2^-54 is at λ = 1.7105694144590053…e-49.
+/// The margin 2^-48 exceeds the solver's error in u (≤ 2ε), so every λ ≥ this constant gives an
+/// s < 1 (test `smallest_tracking_index_is_the_edge_of_s_below_one`), and λ in the sliver
+/// [1.7105694144590053e-49, this) — relative width 3·2^-48 ≈ 1e-14 — is refused although its s
+/// would round to 1 − 2^-53: a conservative, documented edge rather than a verdict that depends
+/// on the last bit of u.
+pub const MIN_TRACKING_INDEX: f64 = 1.710_569_414_459_023_4e-49;
+
 /// s from the tracking index λ (SPEC §3, "s from λ"; the paper's (53) solved stably): the unique
 /// root in (0, 1) of 2s³ + (λ−6)s² + (λ+6)s − 2 = 0.
 ///
-/// Accurate to ≤ 1e-14 relative error for every λ in [1e-12, 1e12] (tested against exact
-/// big-integer bisection), and strictly decreasing in λ. Outside that range it stays finite and
-/// in (0, 1] up to `f64::MAX` and down to the smallest subnormal; below λ ≈ 1e-47 the root lies
-/// within half an ulp of 1 and may round to 1.0 (then [`crate::Gains::from_tracking_index`]
-/// reports [`Error::S`]). Allocation-free,
-/// ≤ 5 Halley steps on the tested range.
+/// Accurate to ≤ 1e-15 relative error (≤ 2ε by construction, see the module docs) for every λ from
+/// [`MIN_TRACKING_INDEX`] to `f64::MAX` — SPEC asks 1e-14 on [1e-12, 1e12] — tested against
+/// 60-digit mpmath references (`tests/ref/`) and an exact big-integer bisection, and strictly
+/// decreasing in λ. For λ ≥ 9e307 the root is below `f64::MIN_POSITIVE` and is returned as a
+/// subnormal (within one subnormal ulp). Allocation-free.
 ///
-/// Errors: [`Error::TrackingIndex`] if λ ≤ 0, NaN or ±∞.
+/// Errors: [`Error::TrackingIndex`] if λ ≤ 0, NaN or ±∞; [`Error::TrackingIndexBelowResolution`]
+/// if 0 < λ < [`MIN_TRACKING_INDEX`] (s would round to 1.0; the error carries u = 1 − s).
 pub fn s_from_tracking_index(lambda: f64) -> Result<f64> {
     let lambda = check_lambda(lambda)?;
-    Ok(solve_s(lambda))
+    let (s, u) = solve_su(lambda);
+    check_resolution(lambda, u)?;
+    Ok(s)
 }
 
-/// The solver behind [`s_from_tracking_index`], for a validated λ > 0: Halley's iteration
-/// (cubically convergent, one division per step) from the guess
-/// s₀ = 1/(1 + c + c²/2 + c³/2), c ≈ λ^{1/3}, which matches s = 1 − c + c²/2 + O(c³) as λ → 0
-/// and s ≈ 2/λ as λ → ∞. c comes from the exponent-division bit trick (a few % accurate, no
-/// `cbrt` call: libm's `cbrt` alone costs more than the whole solve). Should an iterate leave
-/// (0, 1), the bracketed Newton/bisection solver takes over.
+/// u = 1 − s from the tracking index λ (SPEC §3, the root of the cubic written in u:
+/// 2u³ = λ(1−u)(2−u)), for **every** finite λ > 0 down to the smallest subnormal, to ≤ 2ε
+/// relative error (u ≈ λ^{1/3} as λ → 0, u ≈ 1 − 2/λ as λ → ∞). This is the variable that stays
+/// representable where s itself rounds to 1 (λ < [`MIN_TRACKING_INDEX`]).
+///
+/// Errors: [`Error::TrackingIndex`] if λ ≤ 0, NaN or ±∞.
+pub fn one_minus_s_from_tracking_index(lambda: f64) -> Result<f64> {
+    let lambda = check_lambda(lambda)?;
+    Ok(solve_su(lambda).1)
+}
+
+/// Refuses λ below [`MIN_TRACKING_INDEX`] (s would round to 1.0).
+pub(crate) fn check_resolution(lambda: f64, one_minus_s: f64) -> Result<()> {
+    if lambda < MIN_TRACKING_INDEX {
+        Err(Error::TrackingIndexBelowResolution {
+            value: lambda,
+            min: MIN_TRACKING_INDEX,
+            one_minus_s,
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// λ from which s ≤ ½ (λ(½) = 1/3 exactly): above it s is the small, primary unknown, below it
+/// u = 1 − s is.
+const LAMBDA_S_HALF: f64 = 1.0 / 3.0;
+/// Above 2^60 the asymptotic form s = 2/(λ + 8) is exact to O(s²) ≤ 2^-118 relative (from
+/// λs = 2(1−s)³/(1+s) = 2(1 − 4s + O(s²))): two roundings, ≤ ε.
+const LAMBDA_ASYMPTOTIC: f64 = 1_152_921_504_606_846_976.0; // 2^60
+/// Below 2^-600, u < 2^-200 and (1−u)(2−u) = 2(1 − 3u/2 + …) is 2 to far below an ulp, so
+/// u = ∛λ; it is computed on λ·2^900 (exact scaling) so that subnormal λ lose nothing.
+const LAMBDA_TINY: f64 = 2.409_919_865_102_884e-181; // 2^-600
+
+/// The solver behind [`s_from_tracking_index`] and [`crate::Gains::from_tracking_index`] for a
+/// validated λ > 0: returns (s, u = 1 − s), **each** to ≤ 2ε relative error, with the smaller of
+/// the two as the primary unknown so that neither is obtained by a cancelling subtraction.
+///
+/// - 1/3 ≤ λ < 2^60 (s ≤ ½): Halley's iteration on p(s) = λ·s(1+s) − 2(1−s)³ from the guess
+///   s₀ = 1/(1 + c + c²/2 + c³/2), c ≈ λ^{1/3}, then one Newton step whose residual is evaluated
+///   in double-double arithmetic, so the result is the root rounded once (≤ ½ ulp plus the
+///   quadratic remainder of a step from ≤ 1e-18 relative error); u = 1 − s rounds once more.
+/// - 2^-600 ≤ λ < 1/3 (s > ½): the same on q(u) = 2u³ − λ(1−u)(2−u) from
+///   u₀ = t/(1+t), t = c + c²/2 + c³/2 (= 1 − s₀ without cancellation); s = 1 − u.
+/// - λ ≥ 2^60: s = 2/(λ + 8); λ < 2^-600: u = ∛λ (see the constants).
+///
+/// c comes from the exponent-division bit trick (a few % accurate, no `cbrt` call: libm's `cbrt`
+/// alone costs more than the whole solve). Should a Halley iterate leave (0, 1), the bracketed
+/// Newton/bisection solver [`solve_bracketed`] takes over. Why the primary variable matters: the
+/// old solver iterated on s only and formed u = 1 − s afterwards, which loses −log₂(u) bits
+/// (u = 1e-4 at λ = 1e-12), and its fallback stopped as if in a quadratic regime at λ < 1e-24.
 #[inline]
-pub(crate) fn solve_s(lambda: f64) -> f64 {
+pub(crate) fn solve_su(lambda: f64) -> (f64, f64) {
+    if lambda >= LAMBDA_ASYMPTOTIC {
+        let s = 2.0 / (lambda + 8.0);
+        return (s, 1.0 - s);
+    }
+    if lambda < LAMBDA_TINY {
+        let u = tiny_u(lambda);
+        return (1.0 - u, u);
+    }
+    let small_s = lambda >= LAMBDA_S_HALF;
     let c = approx_cbrt(lambda);
-    let mut s = 1.0 / (1.0 + c * (1.0 + c * (0.5 + 0.5 * c)));
+    let t = c * (1.0 + c * (0.5 + 0.5 * c));
+    let mut x = if small_s {
+        1.0 / (1.0 + t)
+    } else {
+        t / (1.0 + t)
+    };
     for _ in 0..MAX_HALLEY_ITERATIONS {
-        let next = halley_step(lambda, s);
+        let next = halley_step(lambda, x, small_s);
         if !(next > 0.0 && next < 1.0) {
             break;
         }
-        if (next - s).abs() <= HALLEY_STOP * next {
-            let last = halley_step(lambda, next);
-            return if last > 0.0 && last < 1.0 { last } else { next };
+        if (next - x).abs() <= HALLEY_STOP * next {
+            let last = newton_step_dd(lambda, next, small_s);
+            let x = if last > 0.0 && last < 1.0 { last } else { next };
+            return pair(x, small_s);
         }
-        s = next;
+        x = next;
     }
-    solve_s_bracketed(lambda)
+    pair(solve_bracketed(lambda, small_s), small_s)
+}
+
+/// (s, u) from the primary unknown x (s if `small_s`, else u).
+#[inline(always)]
+fn pair(x: f64, small_s: bool) -> (f64, f64) {
+    if small_s {
+        (x, 1.0 - x)
+    } else {
+        (1.0 - x, x)
+    }
+}
+
+/// u = ∛λ for λ < 2^-600, from μ = λ·2^900 ∈ [2^-174, 2^300) (exact) with one double-double
+/// Newton polish of v³ = μ after libm's `cbrt`, then u = v·2^-300 (exact).
+fn tiny_u(lambda: f64) -> f64 {
+    const UP: f64 = 8.452_712_498_170_644e270; // 2^900
+    const DOWN: f64 = 4.909_093_465_297_727e-91; // 2^-300
+    let mu = lambda * UP;
+    let v = mu.cbrt();
+    let (v2, v2l) = two_prod(v, v);
+    let (v3, e) = two_prod(v2, v);
+    let r = (v3 - mu) + (e + v2l * v);
+    (v - r / (3.0 * v2)) * DOWN
 }
 
 /// ∛x to a few per cent for positive normal x, by dividing the biased exponent by three
@@ -95,72 +199,144 @@ fn approx_cbrt(x: f64) -> f64 {
     f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce)
 }
 
-/// One Halley step s − 2pp′/(2p′² − pp″) on p_λ(s) = λ·s(1+s) − 2(1−s)³.
+/// The cubic in the primary unknown x and its first two derivatives, in f64:
+/// p(s) = λ·s(1+s) − 2(1−s)³ (`small_s`) or q(u) = 2u³ − λ(1−u)(2−u); both increase on [0, 1].
 #[inline(always)]
-fn halley_step(lambda: f64, s: f64) -> f64 {
-    let u = 1.0 - s;
-    let f = lambda * s * (1.0 + s) - 2.0 * u * u * u;
-    let d1 = lambda * (1.0 + 2.0 * s) + 6.0 * u * u;
-    let d2 = 2.0 * lambda - 12.0 * u;
-    s - 2.0 * f * d1 / (2.0 * d1 * d1 - f * d2)
+fn residual(lambda: f64, x: f64, small_s: bool) -> (f64, f64, f64) {
+    let y = 1.0 - x;
+    if small_s {
+        (
+            lambda * x * (1.0 + x) - 2.0 * y * y * y,
+            lambda * (1.0 + 2.0 * x) + 6.0 * y * y,
+            2.0 * lambda - 12.0 * y,
+        )
+    } else {
+        (
+            2.0 * x * x * x - lambda * y * (1.0 + y),
+            6.0 * x * x + lambda * (1.0 + 2.0 * y),
+            12.0 * x - 2.0 * lambda,
+        )
+    }
 }
 
-/// Once a Halley step δ is below this fraction of s the next one leaves an error ~ C·δ³
-/// (C ≲ 1/(1−s)² + 1), far below an ulp for every λ served: it is taken and the loop ends.
+/// One Halley step x − 2ff′/(2f′² − ff″).
+#[inline(always)]
+fn halley_step(lambda: f64, x: f64, small_s: bool) -> f64 {
+    let (f, d1, d2) = residual(lambda, x, small_s);
+    x - 2.0 * f * d1 / (2.0 * d1 * d1 - f * d2)
+}
+
+/// Error-free sum: a + b = s + e exactly (Knuth's TwoSum).
+#[inline(always)]
+fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// Veltkamp's split of a (|a| < 2^996) into 26- and 27-bit halves.
+#[inline(always)]
+fn split(a: f64) -> (f64, f64) {
+    let c = 134_217_729.0 * a; // 2^27 + 1
+    let hi = c - (c - a);
+    (hi, a - hi)
+}
+
+/// Error-free product: a·b = p + e exactly (Dekker's TwoProduct; no FMA needed, so the result is
+/// the same on every target), barring underflow of e.
+#[inline(always)]
+fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    let (ah, al) = split(a);
+    let (bh, bl) = split(b);
+    (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
+}
+
+/// One Newton step x − f(x)/f′(x) with f evaluated in double-double arithmetic (relative error
+/// ~2^-100 of its terms): at the root the terms of f cancel, and in plain f64 their rounding
+/// (~4ε of a term) would move x by up to ~2ε; here the step leaves only its own rounding.
+/// With 1 − x written as y (exact for x ∈ [½, 1] by Sterbenz; otherwise carried as y + y_lo):
+/// p = λ·(x + x²) − 2y³ (`small_s`), q = 2x³ − λ·(y + y²) with y = 1 − x, 1 + y = 2 − x.
+#[inline(always)]
+fn newton_step_dd(lambda: f64, x: f64, small_s: bool) -> f64 {
+    let (y, yl) = two_sum(1.0, -x);
+    // cube of the small variable a (= x exactly) and of the large one b = y + yl
+    let (x2, x2l) = two_prod(x, x);
+    let (y2, e) = two_prod(y, y);
+    let y2l = e + 2.0 * y * yl;
+    let f = if small_s {
+        // λ(x + x²) − 2(y + yl)³
+        let (b, be) = two_sum(x, x2);
+        let bl = be + x2l;
+        let (lb, lbe) = two_prod(lambda, b);
+        let lbl = lbe + lambda * bl;
+        let (y3, e3) = two_prod(y2, y);
+        let y3l = e3 + y2l * y + y2 * yl;
+        let (d, de) = two_sum(lb, -2.0 * y3);
+        d + (de + lbl - 2.0 * y3l)
+    } else {
+        // 2x³ − λ(y + y²), y = 1 − x
+        let (x3, e3) = two_prod(x2, x);
+        let x3l = e3 + x2l * x;
+        let (b, be) = two_sum(y, y2);
+        let bl = be + yl + y2l;
+        let (lb, lbe) = two_prod(lambda, b);
+        let lbl = lbe + lambda * bl;
+        let (d, de) = two_sum(2.0 * x3, -lb);
+        d + (de + 2.0 * x3l - lbl)
+    };
+    let (_, d1, _) = residual(lambda, x, small_s);
+    x - f / d1
+}
+
+/// Once a Halley step δ is below this fraction of x the next one leaves an error ~ C·δ³
+/// (C ≲ 1/(1−x)² + 1 ≤ 5 with x ≤ ⅔), far below an ulp: the double-double Newton step is taken
+/// and the loop ends.
 const HALLEY_STOP: f64 = 1e-6;
-/// Halley needs ≤ 4 steps from the guess on [1e-12, 1e12] (measured); beyond this cap the
+/// Halley needs ≤ 4 steps from the guess on [2^-600, 2^60] (measured); beyond this cap the
 /// bracketed solver decides.
 const MAX_HALLEY_ITERATIONS: usize = 12;
 
-/// Safeguarded Newton/bisection on a shrinking sign bracket: slow but cannot fail. The fallback
-/// of [`solve_s`].
-fn solve_s_bracketed(lambda: f64) -> f64 {
-    let mut s = 0.5;
-    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
-    for _ in 0..MAX_NEWTON_ITERATIONS {
-        let (f, df) = residual(lambda, s);
+/// Safeguarded Newton/bisection in the primary unknown x on a shrinking sign bracket: slow but
+/// cannot fail. The fallback of [`solve_su`]. It stops only when the bracket is down to a few
+/// ulps (or f(x) = 0), never on the size of a step, then polishes once in double-double.
+fn solve_bracketed(lambda: f64, small_s: bool) -> f64 {
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64); // f(0) < 0 < f(1) in both variables
+    let mut x = 0.5;
+    for _ in 0..MAX_BRACKET_ITERATIONS {
+        let (f, df, _) = residual(lambda, x, small_s);
         if f == 0.0 {
-            return s;
+            break;
         }
         if f > 0.0 {
-            hi = s;
+            hi = x;
         } else {
-            lo = s;
+            lo = x;
         }
-        let mut next = s - f / df;
-        if next == s {
-            return s;
+        if hi - lo <= BRACKET_ULPS * f64::EPSILON * hi {
+            break;
         }
-        if next <= lo || next >= hi {
-            // Newton left the bracket: bisect instead.
-            next = 0.5 * (lo + hi);
-        } else if (next - s).abs() <= NEWTON_STOP * next {
-            // In the quadratic regime: one last polishing step reaches rounding level.
-            let (f, df) = residual(lambda, next);
-            return next - f / df;
-        }
-        s = next;
+        let next = x - f / df;
+        x = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
     }
-    s
+    let polished = newton_step_dd(lambda, x, small_s);
+    if polished > 0.0 && polished < 1.0 {
+        polished
+    } else {
+        x
+    }
 }
 
-/// p_λ(s) = λ·s(1+s) − 2(1−s)³ and its derivative λ(1+2s) + 6(1−s)².
-#[inline(always)]
-fn residual(lambda: f64, s: f64) -> (f64, f64) {
-    let u = 1.0 - s;
-    (
-        lambda * s * (1.0 + s) - 2.0 * u * u * u,
-        lambda * (1.0 + 2.0 * s) + 6.0 * u * u,
-    )
-}
-
-/// Once a Newton step δ is below this fraction of s the iteration is in its quadratic regime: the
-/// new iterate's error is ~ C·δ² with C = |p″/2p′| ≲ 1/(1−s) + 1, and one more (polishing) step
-/// squares that again, ~ C³δ⁴ ≪ one ulp for every λ served.
-const NEWTON_STOP: f64 = 1e-8;
-/// Hard cap on Newton/bisection iterations (bisection alone halves the bracket: 64 suffices for
-/// any f64 in (0, 1) far beyond what the asymptotic guess needs, typically 3–5 iterations).
-const MAX_NEWTON_ITERATIONS: usize = 80;
+/// The bracket is accepted once it is this many ε of its upper end wide (then one double-double
+/// Newton step from a point within 4ε of the root lands within rounding of it).
+const BRACKET_ULPS: f64 = 4.0;
+/// Hard cap on Newton/bisection iterations: bisection alone needs ≤ 53 + 200 halvings to reach
+/// 4ε relative width at the smallest root it serves (u ≥ 2^-200 for λ ≥ 2^-600).
+const MAX_BRACKET_ITERATIONS: usize = 400;
 
 /// The paper's closed form (53), with its σ read as η (SPEC §3): Cardano's formula
 ///
@@ -201,11 +377,19 @@ mod tests {
     /// same residual, so within a few ulps: 4ε relative).
     #[test]
     fn bracketed_fallback_agrees_with_halley() {
-        for i in 0..=96 {
-            let l = 10f64.powf(-12.0 + 0.25 * i as f64);
-            let (a, b) = (solve_s(l), solve_s_bracketed(l));
+        // Both end in the same double-double Newton step from within a few ulps of the root, so
+        // they agree to rounding: 2ε relative in the primary unknown.
+        for i in 0..=(4 * 78) {
+            let l = 10f64.powf(-180.0 + 0.25 * i as f64);
+            if !(LAMBDA_TINY..LAMBDA_ASYMPTOTIC).contains(&l) {
+                continue;
+            }
+            let small_s = l >= LAMBDA_S_HALF;
+            let (s, u) = solve_su(l);
+            let a = if small_s { s } else { u };
+            let b = solve_bracketed(l, small_s);
             assert!(
-                (a - b).abs() <= 4.0 * f64::EPSILON * a,
+                (a - b).abs() <= 2.0 * f64::EPSILON * a,
                 "λ = {l:e}: {a} vs {b}"
             );
         }

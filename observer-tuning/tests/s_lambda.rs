@@ -5,10 +5,10 @@
 mod common;
 
 use bks_observer_tuning::{
-    s_from_tracking_index, s_from_tracking_index_paper, tracking_index_from_s, Error,
-    PAPER_FORMULA_MAX_LAMBDA,
+    one_minus_s_from_tracking_index, s_from_tracking_index, s_from_tracking_index_paper,
+    tracking_index_from_s, Error, Gains, MIN_TRACKING_INDEX, PAPER_FORMULA_MAX_LAMBDA,
 };
-use common::{relative_error_of_lambda, relative_error_of_s};
+use common::{ref_rows, rel_err, relative_error_of_lambda, relative_error_of_s};
 use proptest::prelude::*;
 
 /// The issue's requirement: ≤ 1e-14 relative error of s for λ ∈ [1e-12, 1e12].
@@ -17,6 +17,9 @@ const S_REL_TOL: f64 = 1e-14;
 /// tracking_index_from_s does 5 correctly rounded operations (1−s exact by Sterbenz for s ≥ ½,
 /// at most one more rounding otherwise): ≤ 6 half-ulps plus the product's growth → 8ε.
 const LAMBDA_REL_TOL: f64 = 8.0 * f64::EPSILON;
+
+/// s and u = 1 − s to 2ε relative (the solver's bound, `s_lambda::solve_su`).
+const U_REL_TOL: f64 = 2.0 * f64::EPSILON;
 
 fn log_grid(lo_exp: f64, hi_exp: f64, n: usize) -> Vec<f64> {
     (0..n)
@@ -170,21 +173,92 @@ proptest! {
     }
 }
 
+/// Item 6 of issue 16. The old test accepted any s in (0, 1] below λ = 1e-45 — and so the wrong
+/// root 0.99999999107 (whose λ is 7e-25) returned for λ = 1e-48 and 1e-300. Now: every λ below
+/// `MIN_TRACKING_INDEX` is a typed error naming the parameter and the allowed range and carrying
+/// u = 1 − s (checked against mpmath), every λ above it an s < 1 that is right to 2ε
+/// (`tests/edges.rs` covers the accuracy over 5e-324..f64::MAX).
 #[test]
-fn extreme_lambdas_stay_in_the_open_interval() {
-    for l in [
-        f64::MIN_POSITIVE,
-        5e-324,
-        1e-300,
-        1e-100,
-        1e100,
-        1e300,
-        f64::MAX,
-    ] {
-        let s = s_from_tracking_index(l).unwrap();
+fn extreme_lambdas_give_the_right_s_or_a_typed_error() {
+    for r in ref_rows() {
+        match s_from_tracking_index(r.lambda) {
+            Err(Error::TrackingIndexBelowResolution {
+                value,
+                min,
+                one_minus_s,
+            }) => {
+                assert!(r.lambda < MIN_TRACKING_INDEX, "λ = {:e}", r.lambda);
+                assert_eq!(value.to_bits(), r.lambda.to_bits());
+                assert_eq!(min, MIN_TRACKING_INDEX);
+                assert!(rel_err(one_minus_s, r.u) <= U_REL_TOL, "λ = {:e}", r.lambda);
+            }
+            Ok(s) => {
+                assert!(r.lambda >= MIN_TRACKING_INDEX && s < 1.0 && s > 0.0);
+                let abs = ((s - r.s.0) - r.s.1).abs();
+                assert!(
+                    abs <= U_REL_TOL * r.s.0 || abs <= 5e-324,
+                    "λ = {:e}: {s:e}",
+                    r.lambda
+                );
+            }
+            other => panic!("λ = {:e}: {other:?}", r.lambda),
+        }
+    }
+    let msg = s_from_tracking_index(1e-300).unwrap_err().to_string();
+    assert!(
+        msg.contains("tracking_index = 1e-300") && msg.contains("λ ≥ 1.7105694144590234e-49"),
+        "{msg}"
+    );
+}
+
+/// u = 1 − s is right to 2ε for every reference λ, 5e-324 to f64::MAX — also where s rounds to
+/// 1 (there it is the only honest output), e.g. u(1e-300) = 1e-100·(1 − 1.2e-17).
+#[test]
+fn one_minus_s_is_right_for_every_lambda() {
+    let mut worst = (0.0f64, 0.0f64);
+    for r in ref_rows() {
+        let u = one_minus_s_from_tracking_index(r.lambda).unwrap();
+        let e = rel_err(u, r.u);
+        if e > worst.0 {
+            worst = (e, r.lambda);
+        }
         assert!(
-            s.is_finite() && s > 0.0 && s < 1.0 || (s == 1.0 && l < 1e-45),
-            "λ = {l:e}: s = {s}"
+            e <= U_REL_TOL,
+            "λ = {:e}: u = {u:e} vs {:e}, rel {e:e}",
+            r.lambda,
+            r.u.0
         );
     }
+    eprintln!(
+        "1 − s: worst relative error {:e} at λ = {:e}",
+        worst.0, worst.1
+    );
+    assert!(one_minus_s_from_tracking_index(0.0).is_err());
+    assert!(one_minus_s_from_tracking_index(f64::NAN).is_err());
+}
+
+/// `MIN_TRACKING_INDEX` is where it says: at it s < 1 (the reference s is 1 − 2^-53 there), one
+/// f64 below it the typed error, and at the f64 nearest λ* (1 − s = 2^-54 exactly) the
+/// reference s rounds to 1.
+#[test]
+fn smallest_tracking_index_is_the_edge_of_s_below_one() {
+    let rows = ref_rows();
+    let at = |l: f64| rows.iter().find(|r| r.lambda == l).copied().unwrap();
+    assert!(!at(MIN_TRACKING_INDEX).s_rounds_to_one);
+    assert!(at(1.710_569_414_459_005_2e-49).s_rounds_to_one);
+    assert_eq!(
+        s_from_tracking_index(MIN_TRACKING_INDEX).unwrap(),
+        1.0 - f64::EPSILON / 2.0
+    );
+    let below = f64::from_bits(MIN_TRACKING_INDEX.to_bits() - 1);
+    assert!(matches!(
+        s_from_tracking_index(below),
+        Err(Error::TrackingIndexBelowResolution { .. })
+    ));
+    assert!(matches!(
+        Gains::from_tracking_index(below, 1e-3),
+        Err(Error::TrackingIndexBelowResolution { .. })
+    ));
+    let g = Gains::from_tracking_index(MIN_TRACKING_INDEX, 1e-3).unwrap();
+    assert!(g.s() < 1.0 && g.one_minus_s() > 0.0);
 }

@@ -18,22 +18,34 @@ fn design(s: f64) -> Gains {
     Gains::from_s(s, 1e-3).unwrap()
 }
 
+/// DC gains (SPEC §3: G_θ(1) = 1; the differentiating outputs 0) to 1e-14 for s on a grid in
+/// (0, 1) up to 1 − 1e-9 and for λ over SPEC's whole range [1e-12, 1e12]. The old test allowed
+/// 64ε/γ (3e-3 at λ = 1e-12) and stopped at s = 0.99: it absorbed the cancellation of ΣN/ΣD
+/// over z-coefficients (2e-4 at λ = 1e-12); in w = z − 1 the ratio is 2γ/2γ.
 #[test]
 fn dc_gains() {
-    for i in 1..100 {
-        let g = design(i as f64 / 100.0);
-        // G_θ(1) = 2γ/2γ: ΣN and ΣD are each a few roundings of 2γ.
-        let tol = COEFF_TOL / g.gamma().min(1.0);
-        assert!((TransferFunction::position(&g).dc_gain() - 1.0).abs() <= tol);
-        assert!((TransferFunction::predicted_position(&g).dc_gain() - 1.0).abs() <= tol);
-        // ω̂/θ and â/θ differentiate: their numerators vanish at z = 1 up to rounding of terms.
-        for tf in [
-            TransferFunction::velocity(&g),
-            TransferFunction::acceleration(&g),
+    const DC_TOL: f64 = 1e-14;
+    let mut designs: Vec<Gains> = (1..1000).map(|i| design(i as f64 / 1000.0)).collect();
+    designs.extend((1..=9).map(|k| design(1.0 - 10f64.powi(-k))));
+    designs
+        .extend((0..=240).map(|i| {
+            Gains::from_tracking_index(10f64.powf(-12.0 + 0.1 * i as f64), 1e-3).unwrap()
+        }));
+    for g in &designs {
+        let dt = g.dt();
+        for (name, err) in [
+            ("θ̂", TransferFunction::position(g).dc_gain() - 1.0),
+            ("θ̃", TransferFunction::predicted_position(g).dc_gain() - 1.0),
+            ("ω̂", dt * TransferFunction::velocity(g).dc_gain()),
+            ("â", dt * dt * TransferFunction::acceleration(g).dc_gain()),
+            ("ω̃", dt * TransferFunction::predicted_velocity(g).dc_gain()),
+            (
+                "ã",
+                dt * dt * TransferFunction::predicted_acceleration(g).dc_gain(),
+            ),
+            ("1 − θ̂", TransferFunction::tracking_error(g).dc_gain()),
         ] {
-            let n = tf.num();
-            let size: f64 = n.iter().map(|c| c.abs()).sum();
-            assert!(n.iter().sum::<f64>().abs() <= COEFF_TOL * size, "{n:?}");
+            assert!(err.abs() <= DC_TOL, "{name}: s = {}, error {err:e}", g.s());
         }
     }
 }

@@ -94,3 +94,70 @@ pub fn relative_error_of_lambda(s: f64, lambda: f64) -> f64 {
     };
     ((a - &b).abs().to_f64().unwrap()) / b.to_f64().unwrap()
 }
+
+/// A value carried as an unevaluated sum hi + lo (hi the f64 nearest to it), as written by
+/// `tests/ref/make_refs.py`: enough to measure an f64 result's error below one ulp.
+pub type Ref = (f64, f64);
+
+/// One line of `tests/ref/s_lambda_gains.txt` (mpmath, 60 digits; see `tests/ref/make_refs.py`).
+#[derive(Debug, Clone, Copy)]
+pub struct RefRow {
+    /// The tracking index λ (an exact f64).
+    pub lambda: f64,
+    /// The root s ∈ (0, 1) of 2s³ + (λ−6)s² + (λ+6)s − 2.
+    pub s: Ref,
+    /// u = 1 − s.
+    pub u: Ref,
+    /// α = 1 − s².
+    pub alpha: Ref,
+    /// β = 2(1 − s)².
+    pub beta: Ref,
+    /// γ = (1 − s)³/(1 + s).
+    pub gamma: Ref,
+    /// The f64 nearest to s is 1.0.
+    pub s_rounds_to_one: bool,
+}
+
+/// Every row of `tests/ref/s_lambda_gains.txt`, sorted by λ.
+pub fn ref_rows() -> Vec<RefRow> {
+    let text = include_str!("../ref/s_lambda_gains.txt");
+    let mut rows = Vec::new();
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        let v: Vec<&str> = line.split_whitespace().collect();
+        assert_eq!(v.len(), 12, "{line}");
+        let f = |i: usize| -> f64 { v[i].parse().unwrap() };
+        rows.push(RefRow {
+            lambda: f(0),
+            s: (f(1), f(2)),
+            u: (f(3), f(4)),
+            alpha: (f(5), f(6)),
+            beta: (f(7), f(8)),
+            gamma: (f(9), f(10)),
+            s_rounds_to_one: v[11] == "1",
+        });
+    }
+    assert!(rows.len() > 600);
+    rows
+}
+
+/// Relative error of an f64 `x` against the reference hi + lo. `x − hi` is exact whenever x is
+/// within a factor 2 of hi (Sterbenz), so this resolves errors far below one ulp.
+pub fn rel_err(x: f64, r: Ref) -> f64 {
+    ((x - r.0) - r.1).abs() / r.0.abs()
+}
+
+/// One line of `tests/ref/jury_s.txt`: a design parameter s and whether every root of the
+/// corrected (54) lies strictly inside the unit circle (mpmath polyroots, 60 digits).
+pub fn jury_rows() -> Vec<(f64, bool)> {
+    let text = include_str!("../ref/jury_s.txt");
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<&str> = l.split_whitespace().collect();
+            (v[0].parse().unwrap(), v[1] == "1")
+        })
+        .collect()
+}

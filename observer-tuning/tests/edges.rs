@@ -1,12 +1,14 @@
 //! The edges of issue 16 (observer tuning, items 3–6), against independent 60-digit mpmath
 //! references (`tests/ref/s_lambda_gains.txt`, made by `tests/ref/make_refs.py`; nothing in it
-//! comes from this crate). Only the crate's long-standing API is used here, so each test can be
-//! (and was) run against the code before the fix: see the failures recorded in each doc comment.
+//! comes from this crate). The checks use only the crate's long-standing API, so each test was
+//! run against the code before the fix: see the failures recorded in each doc comment. (The
+//! tolerance of `frequency_response_near_z_1` reads the new w-coefficients for its condition
+//! number; its run against the old code used a fixed 64ε.)
 #![allow(clippy::needless_range_loop)]
 
 mod common;
 
-use bks_observer_tuning::{s_from_tracking_index, verify_poles, Gains, TransferFunction};
+use bks_observer_tuning::{s_from_tracking_index, verify_poles, Gains, TransferFunction, C64};
 use common::{ref_rows, rel_err, RefRow};
 
 /// SPEC §3's range of λ.
@@ -184,4 +186,50 @@ fn jury_verdict_is_stable_wherever_s_is_in_the_open_interval() {
         checked += 1;
     }
     assert!(checked > 600, "{checked}");
+}
+
+/// Item 3 off z = 1: θ̂/θ (55) on the unit circle close to z = 1 (θ = ωT down to 1e-9), where
+/// the z-coefficients cancel just as at z = 1, against 60-digit values from the z-form of SPEC
+/// §3 with the exact gains (`tests/ref/freq_response.txt`). Error budget: the gains carry
+/// ≤ 2.5ε and w = e^{jθ} − 1 ~2ε, each perturbing N(w) and D(w) by at most that times
+/// κ_p = Σ|c_k||w|^k/|p(w)|, and complex Horner adds ≤ ~8ε·κ_p per polynomial; so
+/// |ΔG|/|G| ≤ 16ε·(1 + κ_N + κ_D). (κ is ~1 near z = 1 and large only where a polynomial nearly
+/// vanishes, e.g. D(w ≈ −2) for large λ, near the deadbeat limit.) Before the fix (Horner in z):
+/// relative error 1.9e-4 at λ = 1e-12, θ = 1e-9 — FAILED.
+#[test]
+fn frequency_response_near_z_1() {
+    let text = include_str!("ref/freq_response.txt");
+    let mut worst = (0.0f64, 0.0f64, 0.0f64);
+    let mut n = 0;
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let (lambda, theta, want) = (v[0], v[1], C64::new(v[2], v[3]));
+        let g = Gains::from_tracking_index(lambda, 1.0).unwrap();
+        let tf = TransferFunction::position(&g);
+        let got = tf.frequency_response(theta);
+        let w = C64::new(-2.0 * (0.5 * theta).sin().powi(2), theta.sin());
+        let kappa = |c: [f64; 4]| {
+            let size =
+                ((c[0] * w.norm() + c[1].abs()) * w.norm() + c[2].abs()) * w.norm() + c[3].abs();
+            size / (((w * c[0] + c[1]) * w + c[2]) * w + c[3]).norm()
+        };
+        let tol = 16.0 * f64::EPSILON * (1.0 + kappa(tf.num_w()) + kappa(tf.den_w()));
+        let e = (got - want).norm() / want.norm();
+        if e / tol > worst.0 {
+            worst = (e / tol, lambda, theta);
+        }
+        assert!(
+            e <= tol,
+            "λ = {lambda:e}, θ = {theta:e}: {got} vs {want} (rel {e:e}, tol {tol:e})"
+        );
+        n += 1;
+    }
+    assert_eq!(n, 54);
+    eprintln!(
+        "G_θ(e^jθ): worst error / tolerance {:e} at λ = {:e}, θ = {:e}",
+        worst.0, worst.1, worst.2
+    );
 }

@@ -13,6 +13,8 @@ Outputs (next to this script):
   error below one ulp. s is the root in (0,1) of 2s^3 + (λ-6)s^2 + (λ+6)s - 2 (SPEC §3),
   u = 1 - s, α = 1 - s^2, β = 2u^2, γ = u^3/(1+s). ``s_rounds_to_one`` is 1 iff the f64 nearest
   to s is 1.0.
+* ``freq_response.txt``: θ̂/θ of (55) at z = e^{jθ} (T = 1) for a few λ and θ down to 1e-9,
+  from the z-form of SPEC §3 with the exact gains of λ: ``lambda theta re_G im_G``.
 * ``jury_s.txt``: one line per design parameter s (exact f64): ``s stable rho_minus_one``, where
   rho is the largest root modulus of (z - s)[(1+s)z^2 + (s^2-6s+1)z + s(1+s)] (the corrected
   (54), SPEC §3), from mpmath.polyroots at 400 digits (|rho - 1| ~ 8|s| at s = 5e-324), and stable = 1 iff rho < 1. s = -1 (the
@@ -117,6 +119,23 @@ def main():
             rho = max([fabs(S)] + [fabs(z) for z in quad])
             stable = 1 if rho < 1 else 0
             fh.write(f"{s!r} {stable} {mp.nstr(rho - 1, 12)}\n")
+
+    # Frequency response of θ̂/θ (55) near z = 1 (item 3's cancellation, off z = 1), T = 1 so
+    # that θ = ωT is the exact f64 given: G(e^{jθ}) = z[αz² + (β+γ−2α)z + (α−β+γ)]/det(zI − A),
+    # det = z³ + (α+β+γ−3)z² + (3−2α−β+γ)z + (α−1) (SPEC §3), with the exact gains of λ.
+    from mpmath import expj
+    mp.dps = 60
+    with open(os.path.join(HERE, "freq_response.txt"), "w") as fh:
+        fh.write("# lambda theta re_G im_G   (theta_hat/theta (55) at z = exp(j theta), T = 1; make_refs.py, 60 digits)\n")
+        for lam in [1e-12, 1e-9, 1e-6, 729 / 3410, 1e3, 1e12]:
+            s, u = root(lam)
+            a, b, c = u * (2 - u), 2 * u ** 2, u ** 3 / (1 + s)
+            for th in [1e-9, 1e-7, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 1.0, 3.0]:
+                z = expj(mpf(th))
+                num = z * (a * z ** 2 + (b + c - 2 * a) * z + (a - b + c))
+                den = z ** 3 + (a + b + c - 3) * z ** 2 + (3 - 2 * a - b + c) * z + (a - 1)
+                g = num / den
+                fh.write(f"{lam!r} {th!r} {float(g.real)!r} {float(g.imag)!r}\n")
 
 
 if __name__ == "__main__":

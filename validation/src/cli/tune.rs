@@ -33,7 +33,9 @@ pub struct Args {
 fn flag_of(e: &TuneError) -> &'static str {
     match e {
         TuneError::S { .. } => "--s",
-        TuneError::TrackingIndex { .. } => "--lambda",
+        TuneError::TrackingIndex { .. } | TuneError::TrackingIndexBelowResolution { .. } => {
+            "--lambda"
+        }
         TuneError::SampleTime { .. } => "--dt",
         _ => "bks tune",
     }

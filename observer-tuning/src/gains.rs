@@ -54,11 +54,13 @@ impl Gains {
 
     /// Gains from the tracking index λ (50) via s = s(λ) (SPEC §3, [`crate::s_from_tracking_index`]).
     ///
-    /// The solver returns s **and** u = 1 − s, each to ≤ 2ε relative error (the smaller one is its
-    /// primary unknown), and the gains are formed without the cancellation 1 − s:
+    /// The solver returns s **and** u = 1 − s: the smaller one (its primary unknown) rounded once
+    /// after a double-double Newton step (≤ ε/2 plus a negligible remainder), the other from one
+    /// subtraction (≤ ε). The gains are formed without the cancellation 1 − s:
     /// α = u(1+s), β = 2u², γ = λs/2 (= (1−s)³/(1+s) by (51)–(52)). Error bounds (ε = 2^-52,
     /// each rounding ≤ ε/2 relative): α ≤ 2ε, β ≤ 2.5ε, γ ≤ 1.5ε — all below 1e-15 for every
-    /// accepted λ (tested against 60-digit mpmath values on [1e-12, 1e12] and beyond). Forming
+    /// accepted λ (measured against 60-digit mpmath values on [1e-12, 1e12]: α 2.4e-16,
+    /// β 2.9e-16, γ 1.6e-16; `tests/edges.rs`). Forming
     /// them from u = 1 − s after rounding s, as before, cost ε/(1−s) (γ: 8.7e-13 at λ = 1.6e-12).
     ///
     /// Errors: [`Error::TrackingIndex`] unless λ is finite and > 0;

@@ -11,7 +11,7 @@
 //!     mean of t^k is a polynomial in [j]_q, and Phillips' q-difference form of the q-Bernstein
 //!     basis gives its power moments in closed form ([`qbk_moment`]), for every k.
 
-use crate::basis::{bernstein, binom};
+use crate::basis::{bernstein, binom, extended};
 use crate::error::{check_x, Result};
 use crate::functional::{q_int, Monomial};
 use crate::operator::{Operator, OperatorSpec};
@@ -256,37 +256,34 @@ pub fn closed_form(op: &Operator, k: u32, x: f64) -> Result<Option<f64>> {
         } => {
             let n = *n;
             let big_n = n as f64 + b + 1.0;
-            let kk = k as i32;
+            // F_j[e_k] = Δ_{j,k}/((k+1)N^k), Δ_{j,k} = (u+1)^{k+1} − u^{k+1} = Σ_{i≤k} C(k+1,i) u^i
+            // with u = j + a ≥ 0: a sum of nonnegative terms (the difference of the two powers
+            // would cancel ≈ log10(j) digits at large j).
+            let coef: Vec<f64> = (0..=k).map(|i| binom(k as i64 + 1, i as i64)).collect();
+            let scale = 1.0 / ((k + 1) as f64 * big_n.powi(k as i32));
             let fj = |j: usize| {
                 let u = j as f64 + a;
-                ((u + 1.0).powi(kk + 1) - u.powi(kk + 1)) / ((k + 1) as f64 * big_n.powi(kk))
+                coef.iter().rev().fold(0.0, |s, c| s * u + c) * scale
             };
+            let nf = n as f64;
             let m = n / 2;
-            let lam = |j: i64| {
-                if j < 0 || j as usize >= lambdas.len() {
-                    0.0
-                } else {
-                    lambdas[j as usize]
-                }
-            };
-            let (ni, mut bv) = (n as i64, vec![0.0; n + 1]);
+            let start = if n % 2 == 0 { m } else { m + 1 };
+            let mut bv = vec![0.0; n + 1];
             bernstein::values_into(n, x, &mut bv);
-            let mut s = 0.0;
-            for (j, bj) in bv.iter().enumerate() {
-                let ji = j as i64;
-                let mut g = fj(j);
-                if j >= 1 && j <= m {
-                    let c = (binom(ni - 1, ji - 1) - lam(ji - 1)) / binom(ni, ji);
-                    g += c * (fj(j - 1) - fj(j));
+            // G_j = F_j + c_j (F_{j−1} − F_j) [1 ≤ j ≤ m] + c'_j (F_{j+1} − F_j) [start ≤ j < n],
+            // c_j = j/n − λ_{j−1}/C(n,j), c'_j = (n−j)/n − λ_{j−1}/C(n,j) (C(n−1,j−1)/C(n,j) = j/n,
+            // C(n−1,j)/C(n,j) = (n−j)/n), the shape terms finite for every n: O(n) in all.
+            let mut g: Vec<f64> = (0..=n).map(fj).collect();
+            let f = g.clone();
+            extended::shape_terms(n, lambdas, |j, r| {
+                if j <= m {
+                    g[j] += (j as f64 / nf - r) * (f[j - 1] - f[j]);
                 }
-                let start = if n % 2 == 0 { m } else { m + 1 };
-                if j >= start && j < n && j >= 1 {
-                    let c = (binom(ni - 1, ji) - lam(ji - 1)) / binom(ni, ji);
-                    g += c * (fj(j + 1) - fj(j));
+                if j >= start {
+                    g[j] += ((nf - j as f64) / nf - r) * (f[j + 1] - f[j]);
                 }
-                s += bj * g;
-            }
-            Some(s)
+            });
+            Some(bv.iter().zip(&g).map(|(b, g)| b * g).sum())
         }
         OperatorSpec::QBk { n, q } => Some(qbk_moment(*n, *q, k, x)),
     })

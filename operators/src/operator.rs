@@ -311,7 +311,7 @@ impl Operator {
             OperatorSpec::Bks { n, lambdas, .. } => lambdas
                 .iter()
                 .enumerate()
-                .all(|(j, l)| extended::positivity_box(*n, j).contains(*l)),
+                .all(|(j, l)| extended::in_box(*n, j, *l)),
             _ => true,
         };
         Ok(Self {

@@ -83,10 +83,34 @@ impl Interval {
 }
 
 impl fmt::Display for Interval {
+    /// `[lo, hi]` with readable ends ([`Num`]): ±f64::MAX, the bound of "any finite value",
+    /// prints as `±max finite (1.797...e308)` instead of a 309-digit integer (issue 16 item 7).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let l = if self.lo_open { '(' } else { '[' };
         let r = if self.hi_open { ')' } else { ']' };
-        write!(f, "{l}{}, {}{r}", self.lo, self.hi)
+        write!(f, "{l}{}, {}{r}", Num(self.lo), Num(self.hi))
+    }
+}
+
+/// A number as printed in error messages: Rust's shortest round-trip form, in scientific
+/// notation when it would otherwise be long (|v| ≥ 1e16 or 0 < |v| < 1e-5), so that huge
+/// binomial box ends and f64::MAX stay readable; ±f64::MAX is named as the largest finite
+/// value. Exact (round-trip) in every case.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let v = self.0;
+        if v == f64::MAX {
+            write!(f, "max finite ({v:e})")
+        } else if v == f64::MIN {
+            write!(f, "-max finite ({v:e})")
+        } else if v.is_finite() && v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
     }
 }
 
@@ -95,7 +119,7 @@ impl fmt::Display for Interval {
 #[non_exhaustive]
 pub enum Error {
     /// A scalar parameter (or an evaluation point `x`) is outside its allowed range.
-    #[error("{name} = {value} is outside its allowed range {allowed}")]
+    #[error("{name} = {} is outside its allowed range {allowed}", Num(*.value))]
     OutOfRange {
         /// Parameter name as in SPEC §1 (`n`, `q`, `shape_alpha`, `x`, ...).
         name: &'static str,
@@ -124,8 +148,9 @@ pub enum Error {
     },
     /// One BKS shape parameter is outside the positivity box of SPEC §2.2 item 6.
     #[error(
-        "{name}[{index}] = {value} is outside its positivity box {allowed} \
-         (nonpositive shapes need the explicit opt-in: ShapePolicy::AllowNonpositive, CLI --allow-nonpositive)"
+        "{name}[{index}] = {} is outside its positivity box {allowed} \
+         (nonpositive shapes need the explicit opt-in: ShapePolicy::AllowNonpositive, CLI --allow-nonpositive)",
+        Num(*.value)
     )]
     ShapeOutsideBox {
         /// Parameter name (`lambdas`).

@@ -177,3 +177,58 @@ fn bks_closed_form_moments_at_large_n_match_the_reference() {
         );
     }
 }
+
+/// Item 7: bounds in error messages are readable: f64::MAX (the bound of "any finite value")
+/// and huge binomial box ends print in scientific notation, never as a 300-digit integer.
+#[test]
+fn error_messages_print_bounds_readably() {
+    let longest_digit_run = |s: &str| {
+        s.split(|c: char| !c.is_ascii_digit())
+            .map(str::len)
+            .max()
+            .unwrap_or(0)
+    };
+    let ks = Operator::new(OperatorSpec::Ks {
+        n: 5,
+        stancu_a: f64::INFINITY,
+        stancu_b: 1.0,
+    })
+    .unwrap_err()
+    .to_string();
+    let stancu = Operator::new(OperatorSpec::Stancu {
+        n: 5,
+        schurer_p: 0,
+        polya: -1.0,
+        node_beta: 0.0,
+        node_gamma: 0.0,
+    })
+    .unwrap_err()
+    .to_string();
+    let n = 1100;
+    let mut lambdas = vec![0.0; n - 1];
+    lambdas[300] = -1e307; // box [−C(1099, 301), C(1099, 300)], ends ≈ −4.4e278, 1.6e278
+    let bks = Operator::new(OperatorSpec::Bks {
+        n,
+        lambdas,
+        stancu_a: 0.0,
+        stancu_b: 0.0,
+    })
+    .unwrap_err()
+    .to_string();
+    eprintln!("{ks}\n{stancu}\n{bks}");
+    for msg in [&ks, &stancu, &bks] {
+        assert!(
+            longest_digit_run(msg) <= 17 && msg.len() < 300,
+            "unreadable message: {msg}"
+        );
+    }
+    assert!(ks.contains("stancu_a") && ks.contains("max finite"), "{ks}");
+    assert!(
+        stancu.contains("polya") && stancu.contains("[0, max finite"),
+        "{stancu}"
+    );
+    assert!(
+        bks.contains("lambdas[300] = -1e307") && bks.contains("e278"),
+        "{bks}"
+    );
+}

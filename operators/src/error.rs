@@ -198,6 +198,13 @@ pub enum Error {
         /// Remaining error estimate.
         estimate: f64,
     },
+    /// A result that holds only for positive operators was asked of a non-positive one
+    /// (shapes outside their positivity ranges, [`crate::ShapePolicy::AllowNonpositive`]).
+    #[error("{what} needs a positive operator (shape parameters inside their positivity ranges)")]
+    NotPositive {
+        /// What was asked.
+        what: &'static str,
+    },
     /// A caller-supplied buffer has the wrong length.
     #[error("{name}: buffer length {got}, expected {expected}")]
     BufferLength {

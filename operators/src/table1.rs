@@ -539,7 +539,7 @@ pub struct CurvesConfig {
     pub n_max: usize,
     /// Grid points of the sup-norm (default 1001).
     pub grid: usize,
-    /// Degrees at which the Shisha–Mond bound is evaluated (default: 2..10, then every 10th
+    /// Degrees at which the Shisha–Mond estimate is evaluated (default: 2..10, then every 10th
     /// up to n_max; each costs an O(4001²·δ) modulus-of-continuity estimate).
     pub bound_ns: Vec<usize>,
     /// Degrees at which the optimal shapes are solved (default: 2..=20, 30, 40, 60, 80, 100,
@@ -575,8 +575,12 @@ pub struct Curve {
     pub ns: Vec<usize>,
     /// Sup-norm errors on the grid.
     pub errors: Vec<f64>,
-    /// Shisha–Mond bound 2ω(f; √(max_g μ2(x_g))) where evaluated (SPEC §2.3; valid for these
-    /// positive operators with L(e0) = 1).
+    /// Shisha–Mond *estimate* 2ω̂(f; √(max_g μ2(x_g))) where evaluated (SPEC §2.3; the
+    /// inequality holds for these positive operators with L(e0) = 1, but ω̂ is estimated on a
+    /// 4001-point grid — a lower estimate of ω, so this is an estimate of the bound, not a
+    /// guaranteed bound; see [`convergence`]'s module docs and
+    /// [`convergence::shisha_mond_bound`]). The field (and the CLI's `shisha_mond_bound`
+    /// CSV column) keeps its name for compatibility.
     pub shisha_mond: Vec<Option<f64>>,
     /// Fitted rate p (error ≈ C n^−p) over the second half of the sequence
     /// ([`convergence::fitted_rate`]).
@@ -585,8 +589,10 @@ pub struct Curve {
     pub verdict: Verdict,
 }
 
-/// The Shisha–Mond bound of `op` for f over `grid`: the pointwise bound 2ω(f; √μ2(x)) is
-/// nondecreasing in μ2, so its sup over the grid is 2ω(f; √max_g μ2(x_g)), with
+/// The Shisha–Mond estimate of `op` for f over `grid`: the pointwise bound 2ω(f; √μ2(x)) is
+/// nondecreasing in μ2, so its sup over the grid is 2ω(f; √max_g μ2(x_g)), ω estimated (from
+/// below) by [`convergence::modulus_of_continuity`] on 4001 nodes — an estimate, not a
+/// guaranteed bound (issue 16 item 8), with
 /// μ2(x) = L(e2)(x) − 2x L(e1)(x) + x² L(e0)(x) from exact cell means ([`Monomial`]).
 pub fn shisha_mond_sup(
     op: &Operator,
@@ -617,7 +623,7 @@ fn verdict_of(errors: &[f64], rate: f64) -> Verdict {
 
 /// Error-vs-n curves for every function and operator of the table (paper parameters, q_n,
 /// and — at `optimal_ns` — the optimal shapes), with fitted rates, verdicts and the
-/// Shisha–Mond bound.
+/// Shisha–Mond estimate.
 pub fn error_curves(cfg: &CurvesConfig) -> Result<Vec<Curve>, OptimizeError> {
     let t = &cfg.table;
     if cfg.n_min < 2 || cfg.n_max < cfg.n_min + 1 {

@@ -210,7 +210,10 @@ fn shisha_mond_bound_holds_for_positive_operators() {
         let p = op.prepare_fn(f).unwrap();
         for i in 0..=20 {
             let x = i as f64 / 20.0;
-            let bound = convergence::shisha_mond_bound(&op, f, x).unwrap();
+            // f is Lipschitz with L = 1 + 5 (|t − 0.4| and sin 5t): the guaranteed bound.
+            let bound = convergence::shisha_mond_bound(&op, f, 6.0, x).unwrap();
+            let estimate = convergence::shisha_mond_estimate(&op, f, x).unwrap();
+            assert!(estimate <= bound, "estimate {estimate} > bound {bound}");
             assert!(
                 (p.eval(x).unwrap() - f(x)).abs() <= bound,
                 "{} x = {x}",

@@ -80,6 +80,14 @@ pub enum ValidationError {
         /// Its error message.
         message: String,
     },
+    /// A `bks sweep` input (flag, directory, shard) is unusable.
+    #[error("{what}: {message}")]
+    Sweep {
+        /// The flag, file or directory at fault (e.g. `--shard 0/0`).
+        what: String,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
     /// A figure or table could not be built from the data given.
     #[error("{what}: {message}")]
     Report {

@@ -12,7 +12,8 @@
 //! * [`montecarlo`] — the parallel seed harness with a terminal-only progress bar;
 //! * [`scenario`] — scenario-file loading with file/line/key error messages;
 //! * [`report`] — Markdown, HTML, SVG, CSV and JSON writers (the directory appears atomically);
-//! * [`suite`] — the experiments behind each claim, assembling the [`report::Report`].
+//! * [`suite`] — the experiments behind each claim, assembling the [`report::Report`];
+//! * [`sweep`] — `bks sweep`: parameter studies, sharded for SLURM job arrays, and their merge.
 
 pub mod cli;
 pub mod error;
@@ -22,6 +23,7 @@ pub mod report;
 pub mod scenario;
 pub mod stats;
 pub mod suite;
+pub mod sweep;
 pub mod verdict;
 
 pub use error::{Result, ScenarioError, ValidationError};

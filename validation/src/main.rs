@@ -30,6 +30,8 @@ enum Command {
     Simulate(cli::simulate::Args),
     /// The whole validation suite (the main job).
     Validate(cli::validate::Args),
+    /// Parameter studies: a grid of scenario keys x controllers x seeds (sharded, mergeable).
+    Sweep(cli::sweep::Args),
 }
 
 fn one_line(text: &str) -> String {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Dynamics(a) => cli::dynamics::run(a),
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Validate(a) => cli::validate::run(a),
+        Command::Sweep(a) => cli::sweep::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

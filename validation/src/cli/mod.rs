@@ -6,6 +6,7 @@ pub mod common;
 pub mod dynamics;
 pub mod moments;
 pub mod simulate;
+pub mod sweep;
 pub mod table1;
 pub mod tune;
 pub mod validate;

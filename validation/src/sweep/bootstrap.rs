@@ -1,0 +1,145 @@
+//! The paired comparison against the baseline: mean of the paired differences
+//! d_s = m(controller, seed s) − m(baseline, seed s) over the seeds where both are defined, with
+//! a percentile bootstrap confidence interval (Efron & Tibshirani 1993, §13.3): B resamples of
+//! the n differences with replacement, the interval is the type-7 ((1 − level)/2,
+//! (1 + level)/2) quantiles of the B resampled means (`crate::stats::quantile`).
+//!
+//! The resampling RNG is SplitMix64 (Steele, Lea & Flood 2014) seeded from the caller's key, and
+//! an index is drawn as ⌊u·n / 2⁶⁴⌋ (Lemire's multiply-shift, bias < n/2⁶⁴): a fixed, documented
+//! stream, so a summary is a pure function of its inputs (no dependency on a crate's sampling
+//! algorithm). For the mean the percentile interval's coverage error is O(1/n); for normal
+//! differences it equals P(|t_{n−1}| ≤ z·√((n−1)/n)), e.g. ≈ 0.94 at n = 50 for level 0.95.
+
+use crate::error::{Result, ValidationError};
+use crate::stats;
+use serde::Serialize;
+
+/// Resamples per interval in the sweep summary.
+pub const RESAMPLES: usize = 2000;
+/// Confidence level of the sweep summary's intervals.
+pub const LEVEL: f64 = 0.95;
+
+/// SplitMix64: the next state and output.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A stream seeded with `seed`.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// Next 64-bit output.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform index in 0..n (n ≥ 1).
+    pub fn index(&mut self, n: usize) -> usize {
+        ((self.next_u64() as u128 * n as u128) >> 64) as usize
+    }
+}
+
+/// A paired difference with its bootstrap interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PairedDiff {
+    /// Number of pairs.
+    pub n: usize,
+    /// Mean of the paired differences (controller − baseline).
+    pub mean_diff: f64,
+    /// Lower end of the interval (`None` for n < 2: no interval from one pair).
+    pub ci_lo: Option<f64>,
+    /// Upper end of the interval.
+    pub ci_hi: Option<f64>,
+}
+
+/// Percentile bootstrap interval of the mean of `d` at confidence `level` with `resamples`
+/// resamples, RNG seeded with `seed` (module docs). `None` if `d` is empty.
+///
+/// # Errors
+/// A non-finite difference; `level` outside (0, 1); `resamples` = 0.
+pub fn paired_mean_ci(
+    d: &[f64],
+    level: f64,
+    resamples: usize,
+    seed: u64,
+) -> Result<Option<PairedDiff>> {
+    if !(level > 0.0 && level < 1.0) {
+        return Err(ValidationError::BadParameter {
+            name: "bootstrap level".into(),
+            value: level,
+            allowed: "0 < level < 1".into(),
+        });
+    }
+    if resamples == 0 {
+        return Err(ValidationError::BadParameter {
+            name: "bootstrap resamples".into(),
+            value: 0.0,
+            allowed: ">= 1".into(),
+        });
+    }
+    if d.is_empty() {
+        return Ok(None);
+    }
+    let mean = stats::mean(d)?;
+    let n = d.len();
+    if n < 2 {
+        return Ok(Some(PairedDiff {
+            n,
+            mean_diff: mean,
+            ci_lo: None,
+            ci_hi: None,
+        }));
+    }
+    let mut rng = SplitMix64::new(seed);
+    let means: Vec<f64> = (0..resamples)
+        .map(|_| (0..n).map(|_| d[rng.index(n)]).sum::<f64>() / n as f64)
+        .collect();
+    let alpha = 1.0 - level;
+    Ok(Some(PairedDiff {
+        n,
+        mean_diff: mean,
+        ci_lo: Some(stats::quantile(&means, alpha / 2.0)?),
+        ci_hi: Some(stats::quantile(&means, 1.0 - alpha / 2.0)?),
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splitmix_matches_the_reference_stream() {
+        // SplitMix64 seeded with 1234567, from an independent Python transcription of Vigna's
+        // splitmix64.c (python3, 64-bit masks), not from this code.
+        let mut r = SplitMix64::new(1234567);
+        assert_eq!(r.next_u64(), 6457827717110365317);
+        assert_eq!(r.next_u64(), 3203168211198807973);
+        assert_eq!(r.next_u64(), 9817491932198370423);
+    }
+
+    #[test]
+    fn degenerate_inputs() {
+        assert_eq!(paired_mean_ci(&[], 0.95, 100, 1).unwrap(), None);
+        let one = paired_mean_ci(&[2.5], 0.95, 100, 1).unwrap().unwrap();
+        assert_eq!((one.n, one.mean_diff, one.ci_lo), (1, 2.5, None));
+        let same = paired_mean_ci(&[3.0; 5], 0.95, 100, 1).unwrap().unwrap();
+        assert_eq!((same.ci_lo, same.ci_hi), (Some(3.0), Some(3.0)));
+        assert!(paired_mean_ci(&[1.0, f64::NAN], 0.95, 100, 1).is_err());
+        assert!(paired_mean_ci(&[1.0, 2.0], 1.0, 100, 1).is_err());
+        assert!(paired_mean_ci(&[1.0, 2.0], 0.95, 0, 1).is_err());
+    }
+
+    #[test]
+    fn interval_brackets_the_mean_and_is_seed_deterministic() {
+        let d: Vec<f64> = (0..20).map(|i| (i as f64 * 0.37).sin()).collect();
+        let a = paired_mean_ci(&d, 0.95, 500, 9).unwrap().unwrap();
+        let b = paired_mean_ci(&d, 0.95, 500, 9).unwrap().unwrap();
+        assert_eq!(a, b);
+        assert!(a.ci_lo.unwrap() < a.mean_diff && a.mean_diff < a.ci_hi.unwrap());
+    }
+}

@@ -71,6 +71,7 @@ fn coverage_at_95_and_90_percent_matches_the_derived_rate() {
         let c = expected_coverage(n, level);
         let got = coverage(7 + n as u64, n, reps, level, 0.3, 5.0, 1.0);
         let tol = tolerance(c, reps);
+        eprintln!("n = {n}, level {level}: coverage {got} (derived {c:.4} ± {tol:.4})");
         assert!(
             (got - c).abs() <= tol,
             "n = {n}, level {level}: coverage {got}, expected {c} ± {tol}"

@@ -34,7 +34,8 @@ fn cells_per_second(c: &mut Criterion) {
                     d
                 },
                 |d| {
-                    pool.install(|| run(&plan, &d, None, false, Progress::Hidden)).expect("sweep");
+                    pool.install(|| run(&plan, &d, None, false, Progress::Hidden))
+                        .expect("sweep");
                     d
                 },
                 BatchSize::PerIteration,

@@ -72,7 +72,13 @@ fn sharded_runs_merged_equal_the_unsharded_run_byte_for_byte() {
     let full = d.join("full");
     ok(&["sweep", s(&p), "--out", s(&full), "--json"]);
     let reference = files(&full);
-    for name in ["sweep.json", "cells.jsonl", "summary.json", "summary.csv", "index.html"] {
+    for name in [
+        "sweep.json",
+        "cells.jsonl",
+        "summary.json",
+        "summary.csv",
+        "index.html",
+    ] {
         assert!(reference.contains_key(name), "{name} missing");
     }
     assert!(
@@ -85,7 +91,14 @@ fn sharded_runs_merged_equal_the_unsharded_run_byte_for_byte() {
     for n in [1usize, 3, 7] {
         let dirs: Vec<PathBuf> = (1..=n).map(|i| d.join(format!("n{n}/shard-{i}"))).collect();
         for (i, dir) in dirs.iter().enumerate() {
-            ok(&["sweep", s(&p), "--out", s(dir), "--shard", &format!("{}/{n}", i + 1)]);
+            ok(&[
+                "sweep",
+                s(&p),
+                "--out",
+                s(dir),
+                "--shard",
+                &format!("{}/{n}", i + 1),
+            ]);
         }
         let merged = d.join(format!("n{n}/merged"));
         let mut args = vec!["sweep", "merge"];
@@ -136,7 +149,10 @@ fn resume_after_a_kill_records_every_cell_exactly_once() {
     let t0 = Instant::now();
     while lines_of(&cells) < 5 {
         assert!(t0.elapsed() < Duration::from_secs(120), "no progress");
-        assert!(child.try_wait().unwrap().is_none(), "finished before the kill");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before the kill"
+        );
         std::thread::sleep(Duration::from_millis(2));
     }
     child.kill().unwrap(); // SIGKILL: no cleanup runs
@@ -146,7 +162,10 @@ fn resume_after_a_kill_records_every_cell_exactly_once() {
         before < total,
         "the run finished before the kill ({before} lines); the test needs a longer plan"
     );
-    assert!(!out.join("summary.json").exists(), "a killed run has no summary");
+    assert!(
+        !out.join("summary.json").exists(),
+        "a killed run has no summary"
+    );
     // Without --resume the directory is refused, and nothing changes.
     assert_exit2(&["sweep", s(&p), "--out", s(&out)], "--resume");
     assert_eq!(lines_of(&cells), before);
@@ -161,7 +180,10 @@ fn resume_after_a_kill_records_every_cell_exactly_once() {
         let c: serde_json::Value = serde_json::from_str(line).unwrap();
         seen[c["index"].as_u64().unwrap() as usize] += 1;
     }
-    assert!(seen.iter().all(|&k| k == 1), "every cell exactly once: {seen:?}");
+    assert!(
+        seen.iter().all(|&k| k == 1),
+        "every cell exactly once: {seen:?}"
+    );
     // The result does not depend on the interruption.
     assert_eq!(files(&out), files(&reference));
     let _ = std::fs::remove_dir_all(&d);
@@ -170,7 +192,12 @@ fn resume_after_a_kill_records_every_cell_exactly_once() {
 #[test]
 fn a_torn_last_line_is_detected_and_its_cell_redone() {
     let d = tmp("torn");
-    let p = plan(&d, "plan.toml", SWEEP, "\"noise.measurement_sigma\" = [1e-4, 1e-3]");
+    let p = plan(
+        &d,
+        "plan.toml",
+        SWEEP,
+        "\"noise.measurement_sigma\" = [1e-4, 1e-3]",
+    );
     let reference = d.join("reference");
     ok(&["sweep", s(&p), "--out", s(&reference)]);
     // A copy whose last line is cut in the middle, as by a kill during the write.
@@ -298,23 +325,52 @@ fn bad_input_exits_2_naming_the_file_and_key_and_writes_nothing() {
     );
     let good = plan(&d, "good.toml", SWEEP, "");
     for shard in ["0/0", "3/2", "0/2", "x/2"] {
-        refused(&d, &["sweep", s(&good), "--shard", shard], &[&format!("--shard {shard}")]);
+        refused(
+            &d,
+            &["sweep", s(&good), "--shard", shard],
+            &[&format!("--shard {shard}")],
+        );
     }
-    refused(&d, &["sweep", s(&d.join("missing.toml"))], &["missing.toml", "cannot read"]);
+    refused(
+        &d,
+        &["sweep", s(&d.join("missing.toml"))],
+        &["missing.toml", "cannot read"],
+    );
     // Merging shards of two different plans.
-    let other = plan(&d, "other.toml", "controllers = [\"raw\"]\nbaseline = \"raw\"\nseeds = 2", "");
+    let other = plan(
+        &d,
+        "other.toml",
+        "controllers = [\"raw\"]\nbaseline = \"raw\"\nseeds = 2",
+        "",
+    );
     let (a, b) = (d.join("a"), d.join("b"));
     ok(&["sweep", s(&good), "--out", s(&a), "--shard", "1/2"]);
     ok(&["sweep", s(&other), "--out", s(&b), "--shard", "2/2"]);
-    refused(&d, &["sweep", "merge", s(&a), s(&b)], &["plan hash", "different plans", "b/sweep.json"]);
+    refused(
+        &d,
+        &["sweep", "merge", s(&a), s(&b)],
+        &["plan hash", "different plans", "b/sweep.json"],
+    );
     // A shard missing: refused too.
     refused(&d, &["sweep", "merge", s(&a)], &["cells missing"]);
     // Resuming into another plan's directory.
-    assert_exit2(&["sweep", s(&other), "--out", s(&a), "--resume"], "another plan");
+    assert_exit2(
+        &["sweep", s(&other), "--out", s(&a), "--resume"],
+        "another plan",
+    );
     // --emit-slurm with a bad option writes no script.
     let script = d.join("job.sbatch");
     assert_exit2(
-        &["sweep", s(&good), "--out", s(&d.join("r")), "--emit-slurm", s(&script), "--shards", "0"],
+        &[
+            "sweep",
+            s(&good),
+            "--out",
+            s(&d.join("r")),
+            "--emit-slurm",
+            s(&script),
+            "--shards",
+            "0",
+        ],
         "--shards 0",
     );
     assert!(!script.exists());
@@ -326,7 +382,16 @@ fn emit_slurm_writes_an_array_script_for_the_plan() {
     let d = tmp("emit");
     let p = plan(&d, "plan.toml", SWEEP, "");
     let script = d.join("job.sbatch");
-    ok(&["sweep", s(&p), "--out", s(&d.join("results")), "--emit-slurm", s(&script), "--shards", "5"]);
+    ok(&[
+        "sweep",
+        s(&p),
+        "--out",
+        s(&d.join("results")),
+        "--emit-slurm",
+        s(&script),
+        "--shards",
+        "5",
+    ]);
     let text = std::fs::read_to_string(&script).unwrap();
     assert!(text.contains("#SBATCH --array=1-5\n"), "{text}");
     assert!(text.contains(&format!("PLAN='{}'", s(&p))));

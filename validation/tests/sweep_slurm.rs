@@ -12,7 +12,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 fn run(cmd: &mut Command, what: &str) -> String {
@@ -24,7 +27,11 @@ fn run(cmd: &mut Command, what: &str) -> String {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
-    assert!(out.status.success(), "{what} failed ({}): {text}", out.status);
+    assert!(
+        out.status.success(),
+        "{what} failed ({}): {text}",
+        out.status
+    );
     text
 }
 
@@ -54,7 +61,11 @@ fn a_four_shard_job_array_merges_to_the_local_result() {
     let bks = env!("CARGO_BIN_EXE_bks");
     let local = dir.join("local");
     run(
-        Command::new(bks).args(["sweep"]).arg(&plan).arg("--out").arg(&local),
+        Command::new(bks)
+            .args(["sweep"])
+            .arg(&plan)
+            .arg("--out")
+            .arg(&local),
         "local run",
     );
     let results = dir.join("cluster");
@@ -81,15 +92,30 @@ fn a_four_shard_job_array_merges_to_the_local_result() {
     // Every array task ran its shard: a manifest naming shard I/4 and a complete cells file.
     for i in 1..=4 {
         let m = std::fs::read_to_string(results.join(format!("shard-{i}/sweep.json")))
-            .unwrap_or_else(|e| panic!("shard {i} did not run: {e}; logs in {}", results.join("logs").display()));
+            .unwrap_or_else(|e| {
+                panic!(
+                    "shard {i} did not run: {e}; logs in {}",
+                    results.join("logs").display()
+                )
+            });
         assert!(m.contains(&format!("\"shard\": \"{i}/4\"")), "{m}");
         let log = results.join(format!("logs/shard-{i}.out"));
         assert!(log.exists(), "no SLURM log {}", log.display());
     }
-    for f in ["summary.json", "cells.jsonl", "summary.csv", "index.html", "sweep.json"] {
+    for f in [
+        "summary.json",
+        "cells.jsonl",
+        "summary.csv",
+        "index.html",
+        "sweep.json",
+    ] {
         let a = std::fs::read(local.join(f)).unwrap();
-        let b = std::fs::read(results.join("merged").join(f))
-            .unwrap_or_else(|e| panic!("merged/{f}: {e}; merge log {}", results.join("logs/merge.out").display()));
+        let b = std::fs::read(results.join("merged").join(f)).unwrap_or_else(|e| {
+            panic!(
+                "merged/{f}: {e}; merge log {}",
+                results.join("logs/merge.out").display()
+            )
+        });
         assert!(a == b, "merged {f} differs from the local run");
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -44,7 +44,12 @@ pub struct Args {
     #[arg(long, value_name = "N", default_value_t = 4, requires = "emit_slurm")]
     pub shards: usize,
     /// Time limit per array task for --emit-slurm (SLURM syntax).
-    #[arg(long, value_name = "T", default_value = "01:00:00", requires = "emit_slurm")]
+    #[arg(
+        long,
+        value_name = "T",
+        default_value = "01:00:00",
+        requires = "emit_slurm"
+    )]
     pub time: String,
     /// CPUs per array task for --emit-slurm.
     #[arg(long, value_name = "C", default_value_t = 1, requires = "emit_slurm")]
@@ -88,7 +93,8 @@ fn flat(e: crate::ValidationError) -> anyhow::Error {
 }
 
 fn absolute(p: &Path) -> Result<PathBuf> {
-    std::path::absolute(p).with_context(|| format!("{}: cannot make the path absolute", p.display()))
+    std::path::absolute(p)
+        .with_context(|| format!("{}: cannot make the path absolute", p.display()))
 }
 
 /// Runs `bks sweep`.
@@ -99,7 +105,12 @@ pub fn run(args: &Args) -> Result<()> {
     let (Some(plan_path), Some(out)) = (&args.plan, &args.out) else {
         anyhow::bail!("PLAN and --out DIR are required");
     };
-    let shard = args.shard.as_deref().map(Shard::parse).transpose().map_err(flat)?;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(flat)?;
     let plan = Plan::load(plan_path).map_err(flat)?;
     if let Some(file) = &args.emit_slurm {
         return emit(args, &plan, plan_path, out, file);
@@ -107,7 +118,11 @@ pub fn run(args: &Args) -> Result<()> {
     let start = Instant::now();
     let r = sweep::run::run(&plan, out, shard, args.resume, Progress::Auto).map_err(flat)?;
     let wall = start.elapsed().as_secs_f64();
-    let rate = if wall > 0.0 { r.cells_run as f64 / wall } else { 0.0 };
+    let rate = if wall > 0.0 {
+        r.cells_run as f64 / wall
+    } else {
+        0.0
+    };
     let threads = rayon::current_num_threads();
     if args.json {
         return print_json(&json!({

@@ -107,7 +107,8 @@ pub fn run_cell(plan: &Plan, cell: &Cell) -> String {
         let mut t = plan.combo_table(cell.combo)?;
         apply_seed(&mut t, spec.seeds[cell.seed])?;
         let scn = scenario_of(&t)?;
-        let rec = bks_controller::control::run_named(&scn, controller).map_err(|e| e.to_string())?;
+        let rec =
+            bks_controller::control::run_named(&scn, controller).map_err(|e| e.to_string())?;
         crate::cli::simulate::metrics_json(&rec, plan.windows[cell.combo], scn.duration)
             .map_err(|e| format!("{e:#}"))
     })();
@@ -156,9 +157,33 @@ mod tests {
         let s = spec(&[2, 3], 2, 4);
         assert_eq!(s.cell_count(), 48);
         let cells: Vec<Cell> = (0..48).map(|k| Cell::at(&s, k)).collect();
-        assert_eq!(cells[0], Cell { index: 0, combo: 0, controller: 0, seed: 0 });
-        assert_eq!(cells[5], Cell { index: 5, combo: 0, controller: 1, seed: 1 });
-        assert_eq!(cells[47], Cell { index: 47, combo: 5, controller: 1, seed: 3 });
+        assert_eq!(
+            cells[0],
+            Cell {
+                index: 0,
+                combo: 0,
+                controller: 0,
+                seed: 0
+            }
+        );
+        assert_eq!(
+            cells[5],
+            Cell {
+                index: 5,
+                combo: 0,
+                controller: 1,
+                seed: 1
+            }
+        );
+        assert_eq!(
+            cells[47],
+            Cell {
+                index: 47,
+                combo: 5,
+                controller: 1,
+                seed: 3
+            }
+        );
         let mut ids: Vec<String> = cells.iter().map(|c| c.id(&s)).collect();
         assert_eq!(ids[13], "g1:c1:s2");
         ids.sort();

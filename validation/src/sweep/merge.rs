@@ -48,7 +48,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
         .ok_or_else(|| sweep_err(first.join(MANIFEST).display().to_string(), "no plan_hash"))?
         .to_string();
     let spec: PlanSpec = serde_json::from_value(m0["plan"].clone()).map_err(|e| {
-        sweep_err(first.join(MANIFEST).display().to_string(), format!("bad plan: {e}"))
+        sweep_err(
+            first.join(MANIFEST).display().to_string(),
+            format!("bad plan: {e}"),
+        )
     })?;
     let mut cells: BTreeMap<usize, CellLine> = BTreeMap::new();
     for dir in dirs {
@@ -81,7 +84,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
                 Some(prev) if prev.raw != c.raw => {
                     return Err(sweep_err(
                         cpath.display().to_string(),
-                        format!("cell {} differs from its record in another directory", c.value["id"]),
+                        format!(
+                            "cell {} differs from its record in another directory",
+                            c.value["id"]
+                        ),
                     ))
                 }
                 Some(_) => {}
@@ -124,7 +130,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
             .next()
             .is_some()
     {
-        return Err(sweep_err(what, "is not empty and holds no sweep (no sweep.json)"));
+        return Err(sweep_err(
+            what,
+            "is not empty and holds no sweep (no sweep.json)",
+        ));
     }
     let mut text = serde_json::to_string_pretty(&manifest(&hash, &spec, None))
         .map_err(|e| sweep_err(MANIFEST, e.to_string()))?;

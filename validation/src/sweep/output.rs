@@ -59,7 +59,12 @@ pub fn read_cells(path: &Path, spec: &PlanSpec, shard: Shard) -> Result<Recorded
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Recorded::default()),
-        Err(e) => return Err(sweep_err(path.display().to_string(), format!("cannot read: {e}"))),
+        Err(e) => {
+            return Err(sweep_err(
+                path.display().to_string(),
+                format!("cannot read: {e}"),
+            ))
+        }
     };
     let valid_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let text = std::str::from_utf8(&bytes[..valid_len])
@@ -76,16 +81,25 @@ pub fn read_cells(path: &Path, spec: &PlanSpec, shard: Shard) -> Result<Recorded
             .filter(|&i| i < total)
             .ok_or_else(|| sweep_err(at(), format!("`index` missing or not in 0..{total}")))?;
         if !shard.holds(index) {
-            return Err(sweep_err(at(), format!("cell {index} is not in shard {shard}")));
+            return Err(sweep_err(
+                at(),
+                format!("cell {index} is not in shard {shard}"),
+            ));
         }
         let id = Cell::at(spec, index).id(spec);
         if value["id"].as_str() != Some(id.as_str()) {
-            return Err(sweep_err(at(), format!("`id` is {}, expected {id} for cell {index}", value["id"])));
+            return Err(sweep_err(
+                at(),
+                format!("`id` is {}, expected {id} for cell {index}", value["id"]),
+            ));
         }
         match cells.get(&index) {
             Some(CellLine { raw, .. }) if raw == line => {}
             Some(_) => {
-                return Err(sweep_err(at(), format!("cell {id} recorded twice with different results")))
+                return Err(sweep_err(
+                    at(),
+                    format!("cell {id} recorded twice with different results"),
+                ))
             }
             None => {
                 cells.insert(
@@ -166,7 +180,8 @@ pub fn summary(spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -
     let mut groups = Vec::new();
     let (mut recorded, mut failed) = (0usize, 0usize);
     for combo in 0..spec.combinations() {
-        let cell_of = |c: usize, s: usize| cells.get(&((combo * nc + c) * ns + s)).map(|l| &l.value);
+        let cell_of =
+            |c: usize, s: usize| cells.get(&((combo * nc + c) * ns + s)).map(|l| &l.value);
         let table = |c: usize| -> Vec<Vec<Vec<Option<f64>>>> {
             METRICS
                 .iter()
@@ -294,7 +309,12 @@ pub fn summary_csv(spec: &PlanSpec, summary: &Json) -> String {
         };
         row(&mut out, &spec.decisive, "decisive", &g["decisive"]);
         for m in METRICS {
-            for (j, s) in g["metrics"][m].as_array().unwrap_or(&empty).iter().enumerate() {
+            for (j, s) in g["metrics"][m]
+                .as_array()
+                .unwrap_or(&empty)
+                .iter()
+                .enumerate()
+            {
                 row(&mut out, m, &(j + 1).to_string(), s);
             }
         }
@@ -304,7 +324,13 @@ pub fn summary_csv(spec: &PlanSpec, summary: &Json) -> String {
 
 fn file_part(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -315,14 +341,20 @@ fn relative(summary: &Json, spec: &PlanSpec) -> BTreeMap<(usize, String), (Optio
     let groups = summary["groups"].as_array().unwrap_or(&empty);
     for g in groups {
         if g["controller"] == spec.baseline.as_str() {
-            base_median.insert(g["combination"].as_u64().unwrap_or(0) as usize, g["decisive"]["median"].as_f64());
+            base_median.insert(
+                g["combination"].as_u64().unwrap_or(0) as usize,
+                g["decisive"]["median"].as_f64(),
+            );
         }
     }
     let mut out = BTreeMap::new();
     for g in groups {
         let combo = g["combination"].as_u64().unwrap_or(0) as usize;
         let p = &g["decisive"]["paired"];
-        let rel = match (p["mean_diff"].as_f64(), base_median.get(&combo).copied().flatten()) {
+        let rel = match (
+            p["mean_diff"].as_f64(),
+            base_median.get(&combo).copied().flatten(),
+        ) {
             (Some(d), Some(m)) if m != 0.0 => Some(100.0 * d / m.abs()),
             _ => None,
         };
@@ -330,7 +362,10 @@ fn relative(summary: &Json, spec: &PlanSpec) -> BTreeMap<(usize, String), (Optio
             (Some(lo), Some(hi)) => lo > 0.0 || hi < 0.0,
             _ => false,
         };
-        out.insert((combo, g["controller"].as_str().unwrap_or("").to_string()), (rel, sig));
+        out.insert(
+            (combo, g["controller"].as_str().unwrap_or("").to_string()),
+            (rel, sig),
+        );
     }
     out
 }
@@ -401,7 +436,11 @@ pub fn heatmaps(spec: &PlanSpec, summary: &Json) -> Vec<(String, String)> {
                     JointSel::Joint(j) => format!("joint {j}"),
                 }
             );
-            let _ = writeln!(s, r#"<text x="8" y="18" font-weight="bold">{}</text>"#, esc(&title));
+            let _ = writeln!(
+                s,
+                r#"<text x="8" y="18" font-weight="bold">{}</text>"#,
+                esc(&title)
+            );
             let sub = if aggregated {
                 "median over the other factors' levels; green = lower than baseline".to_string()
             } else {
@@ -417,7 +456,12 @@ pub fn heatmaps(spec: &PlanSpec, summary: &Json) -> Vec<(String, String)> {
                     esc(&spec.factors[b].key)
                 );
             }
-            let _ = writeln!(s, r#"<text x="8" y="{}">{}</text>"#, top - 6.0, esc(&fa.key));
+            let _ = writeln!(
+                s,
+                r#"<text x="8" y="{}">{}</text>"#,
+                top - 6.0,
+                esc(&fa.key)
+            );
             for (ci, c) in cols.iter().enumerate() {
                 let _ = writeln!(
                     s,
@@ -443,11 +487,18 @@ pub fn heatmaps(spec: &PlanSpec, summary: &Json) -> Vec<(String, String)> {
                         Some(v) => {
                             let t = (v / vmax).clamp(-1.0, 1.0);
                             // Okabe–Ito green (#009E73) for lower, vermillion (#D55E00) for higher.
-                            let (r, g, bl) = if t < 0.0 { (0.0, 158.0, 115.0) } else { (213.0, 94.0, 0.0) };
+                            let (r, g, bl) = if t < 0.0 {
+                                (0.0, 158.0, 115.0)
+                            } else {
+                                (213.0, 94.0, 0.0)
+                            };
                             let a = t.abs();
                             let mix = |c: f64| (255.0 + (c - 255.0) * a).round() as u8;
                             let star = if sig[ri][ci] && !aggregated { "*" } else { "" };
-                            (format!("#{:02x}{:02x}{:02x}", mix(r), mix(g), mix(bl)), format!("{v:+.1}%{star}"))
+                            (
+                                format!("#{:02x}{:02x}{:02x}", mix(r), mix(g), mix(bl)),
+                                format!("{v:+.1}%{star}"),
+                            )
                         }
                     };
                     let _ = writeln!(
@@ -538,7 +589,12 @@ pub fn index_html(spec: &PlanSpec, summary: &Json, heatmap_files: &[String]) -> 
 /// Writes the final files of a sweep directory from the recorded cells: `cells.jsonl` in plan
 /// order, `summary.json`, `summary.csv`, the heatmaps and `index.html` (each atomically).
 /// Returns the summary.
-pub fn finalize(dir: &Path, spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -> Result<Json> {
+pub fn finalize(
+    dir: &Path,
+    spec: &PlanSpec,
+    hash: &str,
+    cells: &BTreeMap<usize, CellLine>,
+) -> Result<Json> {
     let write = |name: &str, bytes: &[u8]| -> Result<()> {
         crate::cli::common::write_atomic(&dir.join(name), bytes)
             .map_err(|e| sweep_err(dir.join(name).display().to_string(), format!("{e:#}")))
@@ -550,7 +606,8 @@ pub fn finalize(dir: &Path, spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize,
     }
     write(super::CELLS, lines.as_bytes())?;
     let s = summary(spec, hash, cells)?;
-    let mut text = serde_json::to_string_pretty(&s).map_err(|e| sweep_err("summary.json", e.to_string()))?;
+    let mut text =
+        serde_json::to_string_pretty(&s).map_err(|e| sweep_err("summary.json", e.to_string()))?;
     text.push('\n');
     write("summary.json", text.as_bytes())?;
     write("summary.csv", summary_csv(spec, &s).as_bytes())?;

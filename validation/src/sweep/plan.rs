@@ -291,7 +291,10 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 fn show(v: &toml::Value) -> String {
     let s = v.to_string();
     if s.len() > 40 {
-        format!("{}…", &s[..s.char_indices().nth(40).map_or(s.len(), |(i, _)| i)])
+        format!(
+            "{}…",
+            &s[..s.char_indices().nth(40).map_or(s.len(), |(i, _)| i)]
+        )
     } else {
         s
     }
@@ -351,7 +354,9 @@ impl Plan {
 
         // Seeds.
         let seeds: Vec<u64> = match &s.seeds {
-            toml::Value::Integer(n) if (1..=MAX_SEEDS as i64).contains(n) => (1..=*n as u64).collect(),
+            toml::Value::Integer(n) if (1..=MAX_SEEDS as i64).contains(n) => {
+                (1..=*n as u64).collect()
+            }
             toml::Value::Integer(n) => {
                 return Err(e(
                     "sweep.seeds",
@@ -381,7 +386,10 @@ impl Plan {
                     }
                 }
                 if v.is_empty() {
-                    return Err(e("sweep.seeds", "empty list; allowed: at least one seed".into()));
+                    return Err(e(
+                        "sweep.seeds",
+                        "empty list; allowed: at least one seed".into(),
+                    ));
                 }
                 v
             }
@@ -397,11 +405,17 @@ impl Plan {
         };
 
         // Decisive metric.
-        let decisive = s.decisive.clone().unwrap_or_else(|| "window_rms_error".into());
+        let decisive = s
+            .decisive
+            .clone()
+            .unwrap_or_else(|| "window_rms_error".into());
         if !METRICS.contains(&decisive.as_str()) {
             return Err(e(
                 "sweep.decisive",
-                format!("`{decisive}` is not a metric; allowed: {}", METRICS.join(", ")),
+                format!(
+                    "`{decisive}` is not a metric; allowed: {}",
+                    METRICS.join(", ")
+                ),
             ));
         }
 
@@ -452,13 +466,27 @@ impl Plan {
         // Factors: flatten, check each value alone on the base scenario.
         let mut flat = Vec::new();
         flatten("", &raw.factors, &mut flat).map_err(|(k, m)| {
-            err(file, text, &format!("factors.\"{k}\""), &format!("factors.{k}"), m)
+            err(
+                file,
+                text,
+                &format!("factors.\"{k}\""),
+                &format!("factors.{k}"),
+                m,
+            )
         })?;
         flat.sort_by(|a, b| a.0.cmp(&b.0));
         let mut factors = Vec::new();
         let mut factor_values = Vec::new();
         for (key, arr) in flat {
-            let fe = |m: String| err(file, text, &format!("factors.\"{key}\""), &format!("factors.{key}"), m);
+            let fe = |m: String| {
+                err(
+                    file,
+                    text,
+                    &format!("factors.\"{key}\""),
+                    &format!("factors.{key}"),
+                    m,
+                )
+            };
             let toml::Value::Array(values) = arr else {
                 unreachable!("flatten keeps arrays only")
             };
@@ -485,9 +513,10 @@ impl Plan {
                         show(v)
                     ))
                 })?;
-                json_values.push(serde_json::to_value(v).map_err(|er| {
-                    fe(format!("value {} cannot be stored: {er}", i + 1))
-                })?);
+                json_values.push(
+                    serde_json::to_value(v)
+                        .map_err(|er| fe(format!("value {} cannot be stored: {er}", i + 1)))?,
+                );
             }
             factors.push(Factor {
                 key: key.clone(),

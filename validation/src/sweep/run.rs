@@ -65,8 +65,12 @@ pub fn read_manifest(dir: &Path) -> Result<Json> {
     let path = dir.join(MANIFEST);
     let text = std::fs::read_to_string(&path)
         .map_err(|e| sweep_err(path.display().to_string(), format!("cannot read: {e}")))?;
-    serde_json::from_str(&text)
-        .map_err(|e| sweep_err(path.display().to_string(), format!("not a sweep manifest: {e}")))
+    serde_json::from_str(&text).map_err(|e| {
+        sweep_err(
+            path.display().to_string(),
+            format!("not a sweep manifest: {e}"),
+        )
+    })
 }
 
 /// Checks `out` for a run of `plan` (module docs, step 1); `Ok(true)` if it already holds this
@@ -97,7 +101,11 @@ pub fn check_out_dir(out: &Path, plan: &Plan, shard: Option<Shard>, resume: bool
         if m["shard"] != json!(here) {
             return Err(sweep_err(
                 what(),
-                format!("holds shard {} of this plan, not {}", m["shard"], json!(here)),
+                format!(
+                    "holds shard {} of this plan, not {}",
+                    m["shard"],
+                    json!(here)
+                ),
             ));
         }
         return Ok(true);
@@ -105,14 +113,23 @@ pub fn check_out_dir(out: &Path, plan: &Plan, shard: Option<Shard>, resume: bool
     if out.is_dir() {
         let mut it = std::fs::read_dir(out).map_err(|e| sweep_err(what(), e.to_string()))?;
         if it.next().is_some() {
-            return Err(sweep_err(what(), "is not empty and holds no sweep (no sweep.json)"));
+            return Err(sweep_err(
+                what(),
+                "is not empty and holds no sweep (no sweep.json)",
+            ));
         }
     }
     Ok(false)
 }
 
 /// Runs the shard `shard` (`None` = the whole plan) of `plan` into `out` (module docs).
-pub fn run(plan: &Plan, out: &Path, shard: Option<Shard>, resume: bool, progress: Progress) -> Result<RunReport> {
+pub fn run(
+    plan: &Plan,
+    out: &Path,
+    shard: Option<Shard>,
+    resume: bool,
+    progress: Progress,
+) -> Result<RunReport> {
     let spec = &plan.spec;
     let sh = shard.unwrap_or(Shard::ALL);
     let existing = check_out_dir(out, plan, shard, resume)?;
@@ -153,8 +170,11 @@ pub fn run(plan: &Plan, out: &Path, shard: Option<Shard>, resume: bool, progress
     run_jobs(&pending, "bks sweep", progress, |cell| -> Result<()> {
         let mut line = run_cell(plan, cell);
         line.push('\n');
-        let mut f = file.lock().map_err(|_| sweep_err(CELLS, "writer lock poisoned"))?;
-        f.write_all(line.as_bytes()).map_err(|e| io(&cells_path, e))?;
+        let mut f = file
+            .lock()
+            .map_err(|_| sweep_err(CELLS, "writer lock poisoned"))?;
+        f.write_all(line.as_bytes())
+            .map_err(|e| io(&cells_path, e))?;
         f.flush().map_err(|e| io(&cells_path, e))
     })?;
     drop(file);

@@ -46,7 +46,9 @@ fn plain_path(flag: &str, p: &Path) -> Result<String> {
     let s = p
         .to_str()
         .ok_or_else(|| sweep_err(flag, "path is not valid UTF-8"))?;
-    if s.chars().any(|c| c.is_whitespace() || c == '\'' || c == '"' || c == '%') {
+    if s.chars()
+        .any(|c| c.is_whitespace() || c == '\'' || c == '"' || c == '%')
+    {
         return Err(sweep_err(
             format!("{flag} {s}"),
             "contains whitespace, a quote or %; #SBATCH lines cannot carry it — choose a plain path",
@@ -65,7 +67,8 @@ pub fn check(o: &SlurmOptions) -> Result<()> {
     }
     let t = &o.time;
     let ok = !t.is_empty()
-        && t.chars().all(|c| c.is_ascii_digit() || c == ':' || c == '-')
+        && t.chars()
+            .all(|c| c.is_ascii_digit() || c == ':' || c == '-')
         && t.split([':', '-']).all(|p| !p.is_empty())
         && t.matches('-').count() <= 1
         && t.matches(':').count() <= 2;
@@ -76,8 +79,15 @@ pub fn check(o: &SlurmOptions) -> Result<()> {
         ));
     }
     if let Some(p) = &o.partition {
-        if p.is_empty() || !p.chars().all(|c| c.is_ascii_alphanumeric() || "_-,.".contains(c)) {
-            return Err(sweep_err(format!("--partition {p}"), "allowed: letters, digits, _ - , ."));
+        if p.is_empty()
+            || !p
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-,.".contains(c))
+        {
+            return Err(sweep_err(
+                format!("--partition {p}"),
+                "allowed: letters, digits, _ - , .",
+            ));
         }
     }
     Ok(())
@@ -175,7 +185,15 @@ mod tests {
 
     #[test]
     fn script_maps_array_index_to_shard_and_merges_after_the_array() {
-        let s = script(&opts(), Path::new("/opt/bks"), Path::new("/p/plan.toml"), Path::new("/r"), "0123456789abcdef", 10).unwrap();
+        let s = script(
+            &opts(),
+            Path::new("/opt/bks"),
+            Path::new("/p/plan.toml"),
+            Path::new("/r"),
+            "0123456789abcdef",
+            10,
+        )
+        .unwrap();
         assert!(s.contains("#SBATCH --array=1-4\n"), "{s}");
         assert!(s.contains("--shard \"$SLURM_ARRAY_TASK_ID/$N\" --resume"));
         assert!(s.contains("--dependency=\"afterok:$array\""));
@@ -186,16 +204,54 @@ mod tests {
     #[test]
     fn bad_options_are_named() {
         for (o, flag) in [
-            (SlurmOptions { shards: 0, ..opts() }, "--shards"),
-            (SlurmOptions { cpus_per_task: 0, ..opts() }, "--cpus-per-task"),
-            (SlurmOptions { time: "1h".into(), ..opts() }, "--time"),
-            (SlurmOptions { time: "1::2".into(), ..opts() }, "--time"),
-            (SlurmOptions { partition: Some("a b".into()), ..opts() }, "--partition"),
+            (
+                SlurmOptions {
+                    shards: 0,
+                    ..opts()
+                },
+                "--shards",
+            ),
+            (
+                SlurmOptions {
+                    cpus_per_task: 0,
+                    ..opts()
+                },
+                "--cpus-per-task",
+            ),
+            (
+                SlurmOptions {
+                    time: "1h".into(),
+                    ..opts()
+                },
+                "--time",
+            ),
+            (
+                SlurmOptions {
+                    time: "1::2".into(),
+                    ..opts()
+                },
+                "--time",
+            ),
+            (
+                SlurmOptions {
+                    partition: Some("a b".into()),
+                    ..opts()
+                },
+                "--partition",
+            ),
         ] {
             let e = check(&o).unwrap_err().to_string();
             assert!(e.starts_with(flag), "{e}");
         }
-        let e = script(&opts(), Path::new("/opt/bks"), Path::new("/p q/plan.toml"), Path::new("/r"), "0123456789abcdef", 1).unwrap_err();
+        let e = script(
+            &opts(),
+            Path::new("/opt/bks"),
+            Path::new("/p q/plan.toml"),
+            Path::new("/r"),
+            "0123456789abcdef",
+            1,
+        )
+        .unwrap_err();
         assert!(e.to_string().starts_with("PLAN /p q/plan.toml"), "{e}");
     }
 }

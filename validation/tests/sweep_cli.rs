@@ -312,6 +312,12 @@ fn bad_input_exits_2_naming_the_file_and_key_and_writes_nothing() {
         &["key `sweep.seeds`"],
     );
     bad(
+        "bigseed.toml",
+        "controllers = [\"raw\"]\nbaseline = \"raw\"\nseeds = [1, 9223372036854775807]",
+        "",
+        &["key `sweep.seeds`", "item 2"],
+    );
+    bad(
         "sweepkey.toml",
         "controllers = [\"raw\"]\nbaseline = \"raw\"\nseeds = 2\nsed = 3",
         "",

@@ -53,6 +53,8 @@ pub const METRICS: [&str; 7] = [
 
 /// Largest number of cells a plan may span (guards against a typo making 10¹² cells).
 pub const MAX_CELLS: usize = 10_000_000;
+/// Largest seed in a seed list: the noise seeds 7s + 1, 7s + 2 must fit a TOML integer (i64).
+pub const MAX_SEED: i64 = (i64::MAX - 2) / 7;
 /// Largest seed count accepted by `seeds = N`.
 pub const MAX_SEEDS: u64 = 100_000;
 
@@ -367,7 +369,7 @@ impl Plan {
                 let mut v = Vec::with_capacity(a.len());
                 for (i, x) in a.iter().enumerate() {
                     match x {
-                        toml::Value::Integer(k) if *k >= 0 => {
+                        toml::Value::Integer(k) if *k >= 0 && *k <= MAX_SEED => {
                             if v.contains(&(*k as u64)) {
                                 return Err(e("sweep.seeds", format!("seed {k} is listed twice")));
                             }
@@ -377,7 +379,7 @@ impl Plan {
                             return Err(e(
                                 "sweep.seeds",
                                 format!(
-                                    "item {} is {}; allowed: an integer >= 0",
+                                    "item {} is {}; allowed: an integer 0..={MAX_SEED}",
                                     i + 1,
                                     show(other)
                                 ),

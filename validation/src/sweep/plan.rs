@@ -623,3 +623,75 @@ impl Plan {
         Ok(t)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_dotted_creates_tables_and_refuses_to_overwrite_a_value_with_a_table() {
+        let mut t: toml::Table =
+            toml::from_str("duration = 1.0\n[noise]\nmeasurement = true\n").unwrap();
+        set_dotted(&mut t, "limits.q_max", toml::Value::Float(5.0)).unwrap();
+        set_dotted(&mut t, "noise.measurement_sigma", toml::Value::Float(1e-3)).unwrap();
+        assert_eq!(t["limits"]["q_max"].as_float(), Some(5.0));
+        assert_eq!(t["noise"]["measurement"].as_bool(), Some(true));
+        assert_eq!(t["noise"]["measurement_sigma"].as_float(), Some(1e-3));
+        let e = set_dotted(&mut t, "duration.x", toml::Value::Integer(1)).unwrap_err();
+        assert!(e.contains("`duration` is a float"), "{e}");
+        assert!(set_dotted(&mut t, "noise..x", toml::Value::Integer(1)).is_err());
+        assert!(set_dotted(&mut t, "", toml::Value::Integer(1)).is_err());
+    }
+
+    #[test]
+    fn seeds_set_the_suite_keys() {
+        let mut t = toml::Table::new();
+        apply_seed(&mut t, 3).unwrap();
+        assert_eq!(t["nominal"]["seed"].as_integer(), Some(3));
+        assert_eq!(t["noise"]["vibration_seed"].as_integer(), Some(22));
+        assert_eq!(t["noise"]["measurement_seed"].as_integer(), Some(23));
+        assert!(apply_seed(&mut t, u64::MAX).is_err());
+    }
+
+    #[test]
+    fn combinations_vary_the_last_factor_fastest() {
+        let spec = PlanSpec {
+            base: "b".into(),
+            controllers: vec!["raw".into()],
+            baseline: "raw".into(),
+            seeds: vec![1],
+            decisive: "rms_error".into(),
+            decisive_joint: JointSel::Max,
+            factors: vec![
+                Factor {
+                    key: "a".into(),
+                    values: vec![1.into(), 2.into()],
+                },
+                Factor {
+                    key: "b".into(),
+                    values: vec![10.into(), 20.into(), 30.into()],
+                },
+            ],
+        };
+        assert_eq!(spec.combinations(), 6);
+        let got: Vec<Vec<usize>> = (0..6).map(|c| spec.combo_digits(c)).collect();
+        assert_eq!(
+            got,
+            vec![
+                vec![0, 0],
+                vec![0, 1],
+                vec![0, 2],
+                vec![1, 0],
+                vec![1, 1],
+                vec![1, 2]
+            ]
+        );
+    }
+
+    #[test]
+    fn fnv1a64_reference_values() {
+        // Published FNV-1a 64 test vectors (Fowler/Noll/Vo): "" and "a".
+        assert_eq!(fnv1a64(b""), 0xcbf29ce484222325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63dc4c8601ec8c);
+    }
+}

@@ -16,6 +16,8 @@
 
 pub mod cli;
 pub mod error;
+pub mod limits;
+pub mod outdir;
 pub mod metrics;
 pub mod montecarlo;
 pub mod report;

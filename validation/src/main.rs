@@ -1,6 +1,7 @@
 //! The `bks` command-line tool (DESIGN §3). Parsing lives here; each command lives in
 //! `bks_validation::cli`. Every error — bad flags, bad values, unreadable files, diverging
-//! simulations — ends with exit status 2 and exactly one line on stderr.
+//! simulations, a full disk on stdout — ends with exit status 2 and exactly one line on stderr;
+//! a closed stdout (broken pipe) ends quietly with status 141.
 
 use bks_validation::cli;
 use clap::{error::ErrorKind, Parser, Subcommand};
@@ -40,19 +41,64 @@ fn one_line(text: &str) -> String {
         .join(" ")
 }
 
+/// Writes the one stderr line; a failing stderr is ignored (there is nowhere left to report it,
+/// and `eprintln!` would panic).
+fn err_line(text: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "bks: {text}");
+}
+
+/// clap's message without usage and tips: the lines up to the first blank line or `Usage:`, on
+/// one line, so that "required arguments were not provided" keeps the flags it lists.
+fn clap_line(rendered: &str) -> String {
+    let head: Vec<&str> = rendered
+        .lines()
+        .take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:"))
+        .collect();
+    let line = one_line(&head.join("\n"));
+    let line = line.trim_start_matches("error: ").to_string();
+    if line.is_empty() {
+        "invalid arguments".into()
+    } else {
+        line
+    }
+}
+
+/// Exit status when stdout's reader went away (`bks … | head -1`): 141 = 128 + SIGPIPE, what a
+/// shell reports for a process killed by SIGPIPE, so `set -o pipefail` scripts see it; nothing is
+/// written to stderr.
+const EXIT_BROKEN_PIPE: u8 = 141;
+
+fn finish(result: anyhow::Result<()>) -> ExitCode {
+    let result = result.and_then(|()| cli::common::flush_stdout());
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let stdout = e
+                .chain()
+                .find_map(|c| c.downcast_ref::<cli::common::StdoutError>());
+            if stdout.is_some_and(|s| s.0.kind() == std::io::ErrorKind::BrokenPipe) {
+                return ExitCode::from(EXIT_BROKEN_PIPE);
+            }
+            err_line(&one_line(&format!("{e:#}")));
+            ExitCode::from(2)
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let parsed = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => match e.kind() {
             ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
-                let _ = e.print();
-                return ExitCode::SUCCESS;
+                let text = e.render().to_string();
+                return finish(cli::common::write_stdout(format_args!(
+                    "{}",
+                    text.trim_end()
+                )));
             }
             _ => {
-                // clap's message, without usage and tips: the first line only.
-                let rendered = e.to_string();
-                let first = rendered.lines().next().unwrap_or("invalid arguments");
-                eprintln!("bks: {}", first.trim_start_matches("error: "));
+                err_line(&clap_line(&e.render().to_string()));
                 return ExitCode::from(2);
             }
         },
@@ -66,11 +112,5 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Validate(a) => cli::validate::run(a),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("bks: {}", one_line(&format!("{e:#}")));
-            ExitCode::from(2)
-        }
-    }
+    finish(result)
 }

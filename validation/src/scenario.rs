@@ -220,6 +220,169 @@ pub fn line_of_key(text: &str, key: &str) -> Option<usize> {
     header_line
 }
 
+/// The 1-based line of the `i`-th (0-based) `[[name]]` array-of-tables header, if present.
+pub fn line_of_array_table(text: &str, name: &str, i: usize) -> Option<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            let t = strip_comment(l).trim();
+            t.starts_with("[[") && header_of(l).as_deref() == Some(name)
+        })
+        .nth(i)
+        .map(|(k, _)| k + 1)
+}
+
+/// Reads a scenario (or robot) TOML file with the bounds of [`crate::limits::read_text_file`]:
+/// regular files only, at most [`crate::limits::MAX_TOML_BYTES`]; the error names the file.
+pub fn read_toml_file(path: &Path) -> Result<String, ScenarioError> {
+    crate::limits::read_text_file("file", path, crate::limits::MAX_TOML_BYTES).map_err(|e| {
+        let msg = e.to_string();
+        let shown = format!("file {}: ", path.display());
+        ScenarioError {
+            file: path.to_path_buf(),
+            line: None,
+            key: None,
+            message: msg.strip_prefix(&shown).unwrap_or(&msg).to_string(),
+        }
+    })
+}
+
+/// Resource and range checks of one closed-loop run (`bks simulate`, and reusable by `bks
+/// sweep`): every quantity that sizes an allocation or a loop is bounded by
+/// [`crate::limits::Limits`] before the simulator is built. Issues name the scenario key.
+pub fn check_simulation(
+    s: &bks_controller::Scenario,
+    lim: &crate::limits::Limits,
+) -> Vec<Issue> {
+    use bks_controller::sim::IntegratorSpec;
+    let mut v = Vec::new();
+    for (key, x) in [
+        ("duration", s.duration),
+        ("control_dt", s.control_dt),
+        ("plant_dt", s.plant_dt),
+    ] {
+        if !(x.is_finite() && x > 0.0) {
+            v.push(Issue::new(key, format!("is {x}; allowed: a finite number > 0 s")));
+        }
+    }
+    if !v.is_empty() {
+        return v;
+    }
+    let over = |what: &str, ratio: f64, bound: usize, unit: &str| {
+        format!(
+            "{what} = {ratio:.6e}; allowed: at most {bound} {unit}{}",
+            lim.hint()
+        )
+    };
+    let steps = s.duration / s.control_dt;
+    if steps > lim.control_steps() as f64 {
+        v.push(Issue::new(
+            "duration",
+            over("duration / control_dt", steps, lim.control_steps(), "control steps"),
+        ));
+    }
+    let plant_steps = s.duration / s.plant_dt;
+    if plant_steps > lim.plant_steps() as f64 {
+        v.push(Issue::new(
+            "plant_dt",
+            over("duration / plant_dt", plant_steps, lim.plant_steps(), "plant steps (the vibration-noise table has 2 samples per plant step)"),
+        ));
+    }
+    if matches!(s.integrator, IntegratorSpec::Rk4) {
+        let sub = s.control_dt / s.plant_dt;
+        if sub > crate::limits::MAX_SUBSTEPS as f64 {
+            v.push(Issue::new(
+                "plant_dt",
+                format!(
+                    "control_dt / plant_dt = {sub:.6e}; allowed: at most {} RK4 substeps per control step",
+                    crate::limits::MAX_SUBSTEPS
+                ),
+            ));
+        }
+    }
+    if let IntegratorSpec::DormandPrince { rtol, atol } = s.integrator {
+        // Below ~100 ε the error estimate is rounding noise and the step size collapses.
+        let floor = 100.0 * f64::EPSILON;
+        if !(rtol.is_finite() && rtol >= floor && rtol <= 1.0) {
+            v.push(Issue::new("integrator.rtol", format!("is {rtol}; allowed: [{floor:e}, 1]")));
+        }
+        if !(atol.is_finite() && atol > 0.0 && atol <= 1.0) {
+            v.push(Issue::new("integrator.atol", format!("is {atol}; allowed: (0, 1]")));
+        }
+    }
+    if s.record_every == 0 {
+        v.push(Issue::new("record_every", "is 0; allowed: an integer >= 1"));
+    } else if steps / s.record_every as f64 > lim.recorded() as f64 {
+        v.push(Issue::new(
+            "record_every",
+            over(
+                "duration / control_dt / record_every",
+                steps / s.record_every as f64,
+                lim.recorded(),
+                "recorded samples (11 signals x DOF x 8 bytes each)",
+            ),
+        ));
+    }
+    for (key, x) in [("limits.q_max", s.limits.q_max), ("limits.qd_max", s.limits.qd_max)] {
+        if !(x.is_finite() && x > 0.0) {
+            v.push(Issue::new(key, format!("is {x}; allowed: a finite number > 0")));
+        }
+    }
+    if s.disturbance.case > 4 {
+        v.push(Issue::new(
+            "disturbance.case",
+            format!("is {}; allowed: 0..=4", s.disturbance.case),
+        ));
+    }
+    v
+}
+
+/// Locates a scenario error of the controller crate (`Scenario::build`) at its key, when the
+/// error names one (`duration`, `record_every`, `initial_offset`, …).
+pub fn locate_build_error(text: &str, file: &Path, e: &bks_controller::Error) -> ScenarioError {
+    use bks_controller::Error as E;
+    let what: Option<&str> = match e {
+        E::InvalidParameter { what, .. } | E::WrongLength { what, .. } | E::NonFinite { what, .. } => {
+            Some(*what)
+        }
+        _ => None,
+    };
+    let key = what.and_then(|w| {
+        let w = w.split([' ', '(']).next().unwrap_or(w);
+        [
+            "duration",
+            "control_dt",
+            "plant_dt",
+            "record_every",
+            "initial_offset",
+            "initial_velocity_offset",
+            "limits",
+            "nominal",
+            "noise",
+            "disturbance",
+            "reference",
+            "robot",
+        ]
+        .iter()
+        .find(|k| w == **k || w.starts_with(&format!("{k}.")))
+        .map(|_| w.to_string())
+    });
+    let key = key.or_else(|| {
+        // Errors of the parts name their part in free text.
+        let msg = e.to_string();
+        ["noise", "nominal", "disturbance", "reference", "robot_model", "limits"]
+            .iter()
+            .find(|k| msg.contains(**k))
+            .map(|k| k.to_string())
+    });
+    ScenarioError {
+        file: file.to_path_buf(),
+        line: key.as_deref().and_then(|k| line_of_key(text, k)),
+        key,
+        message: e.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

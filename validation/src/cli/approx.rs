@@ -21,7 +21,7 @@
 //! max_abs_error_vs_interpolant instead).
 
 use super::common::{parse_list, print_json};
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use bks_operators::{
     Error as OpError, Func, Operator, OperatorSpec, Prepared, Samples, ShapePolicy,
 };
@@ -74,6 +74,9 @@ pub struct OperatorArgs {
     /// Explicit opt-in: accept shape parameters outside their positivity ranges.
     #[arg(long)]
     pub allow_nonpositive: bool,
+    /// Raise the resource bounds (degree, points) to their large values (README "Limits").
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 /// Maps a library error to a one-line message naming the offending flag.
@@ -126,6 +129,21 @@ impl OperatorArgs {
             }
         }
         let n = self.n;
+        let lim = crate::limits::Limits::new(self.allow_large);
+        lim.at_most(
+            "--n",
+            n,
+            lim.degree(),
+            "preparing an operator of degree n costs O(n^2) time",
+        )?;
+        if let Some(p) = self.schurer_p {
+            lim.at_most(
+                "--schurer-p",
+                p,
+                lim.degree(),
+                "the Schurer extension adds p basis functions",
+            )?;
+        }
         let a = self.stancu_a.unwrap_or(0.0);
         let b = self.stancu_b.unwrap_or(0.0);
         let need = |v: Option<f64>, flag: &str| {
@@ -274,13 +292,19 @@ type Unary = (&'static str, fn(f64) -> f64);
 pub struct Expr {
     tree: Node<DefaultNumericTypes>,
     ctx: RefCell<HashMapContext<DefaultNumericTypes>>,
+    /// Work done so far, in node evaluations (evaluations × tree size).
+    work: std::cell::Cell<u64>,
+    /// Tree size (nodes), the cost of one evaluation.
+    size: u64,
+    text: String,
 }
 
 impl Expr {
     /// Parses `text` and checks that it evaluates to a number at x = 0.5.
     pub fn parse(text: &str) -> Result<Self> {
+        crate::limits::check_expression("--function", text)?;
         let tree = build_operator_tree::<DefaultNumericTypes>(text)
-            .map_err(|e| anyhow!("--function: cannot parse `{text}`: {e}"))?;
+            .map_err(|e| anyhow!("--function: cannot parse `{text}`: {}", one_line(&e.to_string())))?;
         let mut ctx = HashMapContext::<DefaultNumericTypes>::new();
         let unary: [Unary; 10] = [
             ("exp", f64::exp),
@@ -307,13 +331,22 @@ impl Expr {
             .map_err(|e| anyhow!("--function: {e}"))?;
         ctx.set_value("e".into(), Value::Float(std::f64::consts::E))
             .map_err(|e| anyhow!("--function: {e}"))?;
+        let size = tree.iter().count() as u64 + 1;
         let expr = Self {
             tree,
             ctx: RefCell::new(ctx),
+            work: std::cell::Cell::new(0),
+            size,
+            text: text.to_string(),
         };
         let v = expr
             .try_eval(0.5)
-            .map_err(|e| anyhow!("--function: cannot evaluate `{text}` at x = 0.5: {e}"))?;
+            .map_err(|e| {
+                anyhow!(
+                    "--function: cannot evaluate `{text}` at x = 0.5: {}",
+                    one_line(&e)
+                )
+            })?;
         if !v.is_finite() {
             bail!("--function: `{text}` is {v} at x = 0.5");
         }
@@ -329,10 +362,72 @@ impl Expr {
             .map_err(|e| e.to_string())
     }
 
-    /// f(x); NaN when evaluation fails (the operator then reports a non-finite value).
+    /// f(x); NaN when evaluation fails (the operator then reports a non-finite value) or when
+    /// the work budget [`crate::limits::MAX_EXPR_WORK`] is spent (see [`Expr::check_budget`]).
     pub fn eval(&self, x: f64) -> f64 {
+        let w = self.work.get().saturating_add(self.size);
+        self.work.set(w);
+        if w > crate::limits::MAX_EXPR_WORK {
+            BUDGET_SPENT.store(true, std::sync::atomic::Ordering::Relaxed);
+            return f64::NAN;
+        }
         self.try_eval(x).unwrap_or(f64::NAN)
     }
+
+    /// The error to report instead of a non-finite value once the work budget is spent: every
+    /// command that evaluates `--function` calls this after its computation, so the bound is a
+    /// count of evaluations, not a timer, and the same input always gives the same answer.
+    pub fn check_budget(&self) -> Result<()> {
+        if self.work.get() > crate::limits::MAX_EXPR_WORK {
+            bail!(
+                "--function `{}`: needs more than {} node evaluations ({} nodes per evaluation); allowed: a shorter expression or a smaller --n/--grid",
+                super::common::shorten(&self.text, 40),
+                crate::limits::MAX_EXPR_WORK,
+                self.size
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Set once any [`Expr`] of this process has spent its work budget (for callers that hold the
+/// expression inside a library closure, e.g. `bks table1`).
+static BUDGET_SPENT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether any `--function` expression of this process ran out of its work budget
+/// ([`crate::limits::MAX_EXPR_WORK`]).
+pub fn budget_spent() -> bool {
+    BUDGET_SPENT.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Reads a `--samples` CSV file with the bounds of [`crate::limits`] (size, file type, rows).
+pub fn read_samples(path: &std::path::Path) -> Result<Samples> {
+    let text =
+        crate::limits::read_text_file("--samples", path, crate::limits::MAX_CSV_BYTES)?;
+    samples_from_text(&text, &path.display().to_string())
+}
+
+/// Parses `--samples` CSV text (`shown` names the file in errors), at most
+/// [`crate::limits::MAX_CSV_ROWS`] data rows (counted before parsing).
+pub fn samples_from_text(text: &str, shown: &str) -> Result<Samples> {
+    let rows = text
+        .lines()
+        .filter(|l| {
+            let t = l.trim();
+            !t.is_empty() && !t.starts_with('#')
+        })
+        .count();
+    if rows > crate::limits::MAX_CSV_ROWS + 1 {
+        bail!(
+            "--samples {shown}: {rows} rows; allowed: at most {}",
+            crate::limits::MAX_CSV_ROWS
+        );
+    }
+    Samples::from_csv_str(text).map_err(|e| anyhow!("--samples {shown}: {}", one_line(&e.to_string())))
 }
 
 fn format_row(cells: &[String]) -> String {
@@ -346,15 +441,26 @@ fn format_row(cells: &[String]) -> String {
 /// Runs `bks approx`.
 pub fn run(args: &Args) -> Result<()> {
     let op = args.op.build()?;
+    let lim = crate::limits::Limits::new(args.op.allow_large);
     let xs = match (&args.x, args.grid) {
-        (Some(t), None) => parse_x(t)?,
+        (Some(t), None) => {
+            let xs = parse_x(t)?;
+            lim.at_most("--x", xs.len(), lim.points(), "evaluation points")?;
+            xs
+        }
         (None, Some(m)) => {
             if m < 2 {
-                bail!("--grid: {m} points; allowed: an integer >= 2");
+                bail!("--grid {m}: allowed: an integer >= 2");
             }
+            lim.at_most(
+                "--grid",
+                m,
+                lim.points(),
+                "evaluation points, 8 bytes each per output column",
+            )?;
             (0..m).map(|i| i as f64 / (m - 1) as f64).collect()
         }
-        _ => bail!("one of --x LIST or --grid M is required"),
+        _ => bail!("--x LIST or --grid M: one of them is required"),
     };
     enum Source {
         F(Expr),
@@ -362,21 +468,17 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let source = match (&args.function, &args.samples) {
         (Some(text), None) => Source::F(Expr::parse(text)?),
-        (None, Some(path)) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("--samples: cannot read {}", path.display()))?;
-            Source::S(
-                Samples::from_csv_str(&text)
-                    .map_err(|e| anyhow!("--samples {}: {e}", path.display()))?,
-            )
-        }
-        _ => bail!("one of --function EXPR or --samples CSV is required"),
+        (None, Some(path)) => Source::S(read_samples(path)?),
+        _ => bail!("--function EXPR or --samples CSV: one of them is required"),
     };
-    let prepared: Prepared = match &source {
+    let prepared = match &source {
         Source::F(e) => op.prepare(&Func(|t| e.eval(t))),
         Source::S(s) => op.prepare(s),
+    };
+    if let Source::F(e) = &source {
+        e.check_budget()?;
     }
-    .map_err(flag_error)?;
+    let prepared: Prepared = prepared.map_err(flag_error)?;
     let mut values = Vec::with_capacity(xs.len());
     for &x in &xs {
         values.push(prepared.eval(x).map_err(|e| anyhow!("--x: {e}"))?);
@@ -391,44 +493,65 @@ pub fn run(args: &Args) -> Result<()> {
                 .map_err(flag_error)?,
         ),
     };
+    if let Source::F(e) = &source {
+        e.check_budget()?;
+    }
     let max_err = values
         .iter()
         .zip(&reference)
         .map(|(v, r)| (v - r).abs())
         .fold(0.0_f64, f64::max);
     let spec = op.spec();
-    if args.json {
-        let mut obj = json!({
-            "operator": spec.name(),
-            "n": spec.n(),
-            "params": params_json(spec),
-            "degree": op.degree(),
-            "positive": op.is_positive(),
-            "x": xs,
-            "value": values,
-        });
-        let m = obj.as_object_mut().expect("object");
-        match source {
-            Source::F(_) => {
-                m.insert("exact".into(), json!(reference));
-                m.insert("max_abs_error".into(), json!(max_err));
-            }
-            Source::S(_) => {
-                m.insert("exact".into(), Json::Null);
-                m.insert("max_abs_error".into(), Json::Null);
-                m.insert("interpolant".into(), json!(reference));
-                m.insert("max_abs_error_vs_interpolant".into(), json!(max_err));
-            }
+    let mut obj = json!({
+        "operator": spec.name(),
+        "n": spec.n(),
+        "params": params_json(spec),
+        "degree": op.degree(),
+        "positive": op.is_positive(),
+        "x": xs,
+        "value": values,
+    });
+    let m = obj.as_object_mut().expect("object");
+    let input = match (&source, &args.function, &args.samples) {
+        (Source::F(_), Some(f), _) => format!(
+            "--operator {} --n {} --function `{}`",
+            spec.name(),
+            spec.n(),
+            super::common::shorten(f, 60)
+        ),
+        (_, _, Some(p)) => format!(
+            "--operator {} --n {} --samples {}",
+            spec.name(),
+            spec.n(),
+            p.display()
+        ),
+        _ => "the given input".into(),
+    };
+    let nullable: &[&str] = match source {
+        Source::F(_) => {
+            m.insert("exact".into(), json!(reference));
+            m.insert("max_abs_error".into(), json!(max_err));
+            &[]
         }
+        Source::S(_) => {
+            m.insert("exact".into(), Json::Null);
+            m.insert("max_abs_error".into(), Json::Null);
+            m.insert("interpolant".into(), json!(reference));
+            m.insert("max_abs_error_vs_interpolant".into(), json!(max_err));
+            &["exact", "max_abs_error"]
+        }
+    };
+    super::common::require_finite(&obj, nullable, &input)?;
+    if args.json {
         print_json(&obj)
     } else {
-        println!("{} n = {} {}", spec.name(), spec.n(), params_json(spec));
-        println!(
+        crate::outln!("{} n = {} {}", spec.name(), spec.n(), params_json(spec))?;
+        crate::outln!(
             "{}",
             format_row(&["x".into(), "value".into(), label.into(), "abs error".into()])
-        );
+        )?;
         for ((x, v), r) in xs.iter().zip(&values).zip(&reference) {
-            println!(
+            crate::outln!(
                 "{}",
                 format_row(&[
                     format!("{x}"),
@@ -436,9 +559,9 @@ pub fn run(args: &Args) -> Result<()> {
                     format!("{r:.15e}"),
                     format!("{:.3e}", (v - r).abs())
                 ])
-            );
+            )?;
         }
-        println!("max abs error vs {label}: {max_err:.3e}");
+        crate::outln!("max abs error vs {label}: {max_err:.3e}")?;
         Ok(())
     }
 }

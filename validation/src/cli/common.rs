@@ -1,34 +1,123 @@
-//! Helpers shared by the `bks` subcommands: list parsing, JSON output, atomic file writes.
+//! Helpers shared by the `bks` subcommands: list parsing, stdout that reports failures as errors
+//! instead of panicking, the finite-output check, atomic file writes.
 
 use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::Path;
 
 /// Parses a comma-separated list of finite numbers (DESIGN §3 `LIST`). `flag` names the flag in
-/// the error message, e.g. `--x`.
+/// the error message, e.g. `--x`. At most [`crate::limits::MAX_LIST_ITEMS`] items (counted
+/// before anything is parsed or allocated).
 pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
-    let mut out = Vec::new();
+    let items = text.split(',').count();
+    if items > crate::limits::MAX_LIST_ITEMS {
+        bail!(
+            "{flag}: {items} items; allowed: at most {}",
+            crate::limits::MAX_LIST_ITEMS
+        );
+    }
+    if text.trim().is_empty() {
+        bail!("{flag}: empty list; allowed: comma-separated finite numbers");
+    }
+    let mut out = Vec::with_capacity(items);
     for (i, item) in text.split(',').enumerate() {
         let item = item.trim();
-        let v: f64 = item
-            .parse()
-            .map_err(|_| anyhow::anyhow!("{flag}: item {} `{item}` is not a number", i + 1))?;
+        let v: f64 = item.parse().map_err(|_| {
+            anyhow::anyhow!(
+                "{flag}: item {} `{}` is not a number",
+                i + 1,
+                shorten(item, 40)
+            )
+        })?;
         if !v.is_finite() {
-            bail!("{flag}: item {} is {v}; allowed: a finite number", i + 1);
+            bail!(
+                "{flag}: item {} `{}` is {v}; allowed: a finite number",
+                i + 1,
+                shorten(item, 40)
+            );
         }
         out.push(v);
-    }
-    if out.is_empty() {
-        bail!("{flag}: empty list");
     }
     Ok(out)
 }
 
+/// `text`, cut to at most `max` characters (with `…`) for quoting in a one-line error.
+pub fn shorten(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        text.to_string()
+    } else {
+        let mut s: String = text.chars().take(max).collect();
+        s.push('…');
+        s
+    }
+}
+
+/// A failure to write the command's output to stdout. `main` ends quietly with status 141 when
+/// the reader went away (broken pipe, the shell's code for death by SIGPIPE) and with the usual
+/// exit-2 line otherwise (a full disk, an I/O error).
+#[derive(Debug, thiserror::Error)]
+#[error("writing to stdout: {0}")]
+pub struct StdoutError(pub std::io::Error);
+
+/// Writes `args` and a newline to stdout; an I/O failure is a [`StdoutError`], never a panic
+/// (`println!` panics on a closed pipe or a full disk).
+pub fn write_stdout(args: std::fmt::Arguments<'_>) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(args)
+        .and_then(|()| out.write_all(b"\n"))
+        .map_err(|e| anyhow::Error::new(StdoutError(e)))
+}
+
+/// Flushes stdout (end of a command), mapping a failure to [`StdoutError`].
+pub fn flush_stdout() -> Result<()> {
+    std::io::stdout()
+        .lock()
+        .flush()
+        .map_err(|e| anyhow::Error::new(StdoutError(e)))
+}
+
+/// `println!` that returns a [`StdoutError`] instead of panicking (use it with `?` in a command).
+#[macro_export]
+macro_rules! outln {
+    () => { $crate::cli::common::write_stdout(format_args!("")) };
+    ($($arg:tt)*) => { $crate::cli::common::write_stdout(format_args!($($arg)*)) };
+}
+
 /// Prints one JSON object on stdout (the `--json` contract of DESIGN §3).
 pub fn print_json(value: &serde_json::Value) -> Result<()> {
-    let mut stdout = std::io::stdout().lock();
-    serde_json::to_writer(&mut stdout, value).context("writing JSON to stdout")?;
-    writeln!(stdout).context("writing JSON to stdout")?;
+    let text = serde_json::to_string(value).context("serialising the JSON output")?;
+    write_stdout(format_args!("{text}"))
+}
+
+/// Every number a command promises must be finite. `serde_json` turns NaN and ±inf into `null`,
+/// so this walks the output object and fails on any `null` whose key path (array indices
+/// dropped, e.g. `metrics.settling_time_s`) is not exactly one of `nullable` — the documented
+/// optional keys. The error names the key path and `input`, a description of the input that produced it.
+pub fn require_finite(value: &serde_json::Value, nullable: &[&str], input: &str) -> Result<()> {
+    fn walk(v: &serde_json::Value, path: &str, shown: &str, nullable: &[&str]) -> Option<String> {
+        let allowed = |p: &str| nullable.contains(&p);
+        match v {
+            serde_json::Value::Null if !allowed(path) => Some(shown.to_string()),
+            serde_json::Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .find_map(|(i, x)| walk(x, path, &format!("{shown}[{i}]"), nullable)),
+            serde_json::Value::Object(o) => o.iter().find_map(|(k, x)| {
+                let join = |base: &str| {
+                    if base.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{base}.{k}")
+                    }
+                };
+                walk(x, &join(path), &join(shown), nullable)
+            }),
+            _ => None,
+        }
+    }
+    if let Some(key) = walk(value, "", "", nullable) {
+        bail!("{key} is not finite (NaN or infinite) for {input}; the input is outside the range where this quantity exists in floating point");
+    }
     Ok(())
 }
 
@@ -67,5 +156,20 @@ mod tests {
         assert!(parse_list("--x", "1,abc").is_err());
         assert!(parse_list("--x", "1,NaN").is_err());
         assert!(parse_list("--x", "").is_err());
+        let e = parse_list("--x", "1,inf").unwrap_err().to_string();
+        assert_eq!(e, "--x: item 2 `inf` is inf; allowed: a finite number");
+    }
+
+    #[test]
+    fn require_finite_names_the_key_and_skips_documented_nulls() {
+        let v = serde_json::json!({"a": [1.0, f64::NAN], "b": null, "c": {"d": f64::INFINITY}});
+        let e = require_finite(&v, &["b"], "--q 1").unwrap_err().to_string();
+        assert!(e.starts_with("a[1] is not finite"), "{e}");
+        assert!(e.contains("for --q 1"), "{e}");
+        let v = serde_json::json!({"a": [1.0], "b": null, "c": {"d": f64::INFINITY}});
+        let e = require_finite(&v, &["b"], "x").unwrap_err().to_string();
+        assert!(e.starts_with("c.d is not finite"), "{e}");
+        let v = serde_json::json!({"a": [1.0], "b": null});
+        assert!(require_finite(&v, &["b"], "x").is_ok());
     }
 }

@@ -5,6 +5,7 @@ use super::common::{parse_list, print_json};
 use anyhow::{bail, Context, Result};
 use bks_controller::dynamics::{forward_dynamics, gravity, mass_matrix, rnea};
 use bks_controller::robot::presets;
+use bks_controller::robot::ModelFile;
 use bks_controller::{Data, Friction, Model};
 use serde_json::json;
 
@@ -34,19 +35,67 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Loads a preset by name, or a TOML model file by path.
+/// Loads a preset by name, or a TOML model file by path (read with the bounds of
+/// [`crate::limits::read_text_file`]; errors name `--robot`, the file, line and key).
 fn load_robot(name: &str) -> Result<Model> {
     match presets::by_name(name) {
         Ok(m) => Ok(m),
-        Err(_) if name.ends_with(".toml") || std::path::Path::new(name).is_file() => {
-            let text = std::fs::read_to_string(name)
-                .with_context(|| format!("--robot: reading model file `{name}`"))?;
-            Model::from_toml_str(&text)
-                .map_err(|e| anyhow::anyhow!("--robot: model file `{name}`: {e}"))
+        Err(_) if name.ends_with(".toml") || std::path::Path::new(name).exists() => {
+            let path = std::path::Path::new(name);
+            let text =
+                crate::limits::read_text_file("--robot", path, crate::limits::MAX_TOML_BYTES)?;
+            robot_from_text(&text, path).map_err(|e| anyhow::anyhow!("--robot {e}"))
         }
         Err(_) => {
             bail!("--robot: `{name}` is neither a preset (puma560, planar2) nor a TOML model file")
         }
+    }
+}
+
+/// Parses and validates a robot model file's text (`file` only names it in errors): syntax and
+/// unknown keys located by the TOML span, [`Model::new`]'s checks located at the offending
+/// `[[link]]` table (`FILE:LINE: key `link[i]`: …`).
+pub fn robot_from_text(text: &str, file: &std::path::Path) -> std::result::Result<Model, crate::ScenarioError> {
+    let f: ModelFile = crate::scenario::parse_unchecked(text, file)?;
+    Model::new(&f.name, &f.link, f.gravity, f.friction)
+        .map_err(|e| model_error(text, file, "", &e))
+}
+
+/// Locates a [`Model::new`] error in a TOML text whose links are `[[{prefix}link]]` tables.
+pub fn model_error(
+    text: &str,
+    file: &std::path::Path,
+    prefix: &str,
+    e: &bks_controller::Error,
+) -> crate::ScenarioError {
+    use bks_controller::Error as E;
+    let link = match e {
+        E::InvalidParameter { what, .. } if what.starts_with("number of links") => None,
+        E::InvalidParameter { index, .. } => Some(*index),
+        E::NonFinite { what, index } if what.starts_with("link") => Some(*index),
+        _ => None,
+    };
+    let (key, line) = match link {
+        Some(i) => (
+            format!("{prefix}link[{i}]"),
+            crate::scenario::line_of_array_table(text, &format!("{prefix}link"), i),
+        ),
+        None => match e {
+            E::NonFinite { what: "gravity", .. } => (
+                format!("{prefix}gravity"),
+                crate::scenario::line_of_key(text, &format!("{prefix}gravity")),
+            ),
+            _ => (
+                format!("{prefix}link"),
+                crate::scenario::line_of_key(text, &format!("{prefix}link")),
+            ),
+        },
+    };
+    crate::ScenarioError {
+        file: file.to_path_buf(),
+        line,
+        key: Some(key),
+        message: e.to_string(),
     }
 }
 
@@ -82,14 +131,15 @@ pub fn run(args: &Args) -> Result<()> {
         (Some(a), None) => {
             let qdd = list("--qdd", a, n, &name)?;
             let mut tau = vec![0.0; n];
-            rnea(&model, &mut data, &q, &qd, &qdd, &mut tau).context("inverse dynamics")?;
+            rnea(&model, &mut data, &q, &qd, &qdd, &mut tau)
+                .with_context(|| format!("--robot {robot}: inverse dynamics"))?;
             ("inverse", "qdd", qdd, "tau", tau)
         }
         (None, Some(t)) => {
             let tau = list("--tau", t, n, &name)?;
             let mut qdd = vec![0.0; n];
             forward_dynamics(&model, &mut data, &q, &qd, &tau, &mut qdd)
-                .context("forward dynamics")?;
+                .with_context(|| format!("--robot {robot}: forward dynamics"))?;
             ("forward", "tau", tau, "qdd", qdd)
         }
         (Some(_), Some(_)) => bail!("--qdd and --tau: give exactly one of them, not both"),
@@ -98,56 +148,72 @@ pub fn run(args: &Args) -> Result<()> {
         }
     };
     let mut m = vec![0.0; n * n];
-    mass_matrix(&model, &mut data, &q, &mut m).context("mass matrix")?;
+    mass_matrix(&model, &mut data, &q, &mut m)
+        .with_context(|| format!("--robot {robot}: mass matrix"))?;
     let mut g = vec![0.0; n];
-    gravity(&model, &mut data, &q, &mut g).context("gravity")?;
+    gravity(&model, &mut data, &q, &mut g)
+        .with_context(|| format!("--robot {robot}: gravity"))?;
     let rows: Vec<Vec<f64>> = m.chunks(n).map(<[f64]>::to_vec).collect();
+    let mut obj = serde_json::Map::new();
+    obj.insert("robot".into(), json!(name));
+    obj.insert("dof".into(), json!(n));
+    obj.insert("mode".into(), json!(mode));
+    obj.insert(
+        "friction".into(),
+        json!(model.friction().viscous || model.friction().coulomb),
+    );
+    obj.insert("q".into(), json!(q));
+    obj.insert("qd".into(), json!(qd));
+    obj.insert(input_key.into(), json!(input));
+    obj.insert(output_key.into(), json!(output));
+    obj.insert("mass_matrix".into(), json!(rows));
+    obj.insert("gravity".into(), json!(g));
+    let obj = serde_json::Value::Object(obj);
+    super::common::require_finite(
+        &obj,
+        &[],
+        &format!(
+            "--robot {robot} --q {} --qd {} --{input_key} {}",
+            super::common::shorten(q_text, 60),
+            super::common::shorten(qd_text, 60),
+            super::common::shorten(
+                args.qdd.as_deref().or(args.tau.as_deref()).unwrap_or(""),
+                60
+            )
+        ),
+    )?;
     if args.json {
-        let mut obj = serde_json::Map::new();
-        obj.insert("robot".into(), json!(name));
-        obj.insert("dof".into(), json!(n));
-        obj.insert("mode".into(), json!(mode));
-        obj.insert(
-            "friction".into(),
-            json!(model.friction().viscous || model.friction().coulomb),
-        );
-        obj.insert("q".into(), json!(q));
-        obj.insert("qd".into(), json!(qd));
-        obj.insert(input_key.into(), json!(input));
-        obj.insert(output_key.into(), json!(output));
-        obj.insert("mass_matrix".into(), json!(rows));
-        obj.insert("gravity".into(), json!(g));
-        return print_json(&serde_json::Value::Object(obj));
+        return print_json(&obj);
     }
     let unit = |k: &str| if k == "tau" { "N m" } else { "rad/s^2" };
-    println!("robot {name} ({n} joints), {mode} dynamics");
-    println!(
+    crate::outln!("robot {name} ({n} joints), {mode} dynamics")?;
+    crate::outln!(
         "{:>5} {:>14} {:>14} {:>14} {:>14}",
         "joint",
         format!("{input_key} [{}]", unit(input_key)),
         format!("{output_key} [{}]", unit(output_key)),
         "gravity [N m]",
         "q [rad]"
-    );
+    )?;
     for i in 0..n {
-        println!(
+        crate::outln!(
             "{:>5} {:>14.6} {:>14.6} {:>14.6} {:>14.6}",
             i + 1,
             input[i],
             output[i],
             g[i],
             q[i]
-        );
+        )?;
     }
-    println!("mass matrix [kg m^2]:");
+    crate::outln!("mass matrix [kg m^2]:")?;
     for r in &rows {
-        println!(
+        crate::outln!(
             "  {}",
             r.iter()
                 .map(|v| format!("{v:>11.6}"))
                 .collect::<Vec<_>>()
                 .join(" ")
-        );
+        )?;
     }
     Ok(())
 }

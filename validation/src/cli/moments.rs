@@ -43,23 +43,30 @@ pub fn run(args: &Args) -> Result<()> {
     }
     let ks: Vec<u32> = (0..=moments::MAX_K).collect();
     let spec = op.spec();
+    let obj = json!({
+        "operator": spec.name(),
+        "n": spec.n(),
+        "params": params_json(spec),
+        "x": xs,
+        "k": ks,
+        "applied": applied,
+        "closed_form": closed,
+        "central_moment_2": {"applied": mu_a, "closed_form": mu_c},
+    });
+    super::common::require_finite(
+        &obj,
+        // `null` marks a missing closed form (module docs); applied moments are always numbers.
+        &["closed_form", "central_moment_2.closed_form"],
+        &format!("--operator {} --n {} --x {}", spec.name(), spec.n(), super::common::shorten(&args.x, 60)),
+    )?;
     if args.json {
-        return print_json(&json!({
-            "operator": spec.name(),
-            "n": spec.n(),
-            "params": params_json(spec),
-            "x": xs,
-            "k": ks,
-            "applied": applied,
-            "closed_form": closed,
-            "central_moment_2": {"applied": mu_a, "closed_form": mu_c},
-        }));
+        return print_json(&obj);
     }
-    println!("{} n = {} {}", spec.name(), spec.n(), params_json(spec));
-    println!(
+    crate::outln!("{} n = {} {}", spec.name(), spec.n(), params_json(spec))?;
+    crate::outln!(
         "{:>10} {:>3} {:>24} {:>24} {:>10}",
         "x", "k", "applied", "closed form", "diff"
-    );
+    )?;
     for (i, x) in xs.iter().enumerate() {
         for k in 0..ks.len() {
             let a = applied[i][k];
@@ -67,10 +74,10 @@ pub fn run(args: &Args) -> Result<()> {
                 Some(c) => (format!("{c:.17e}"), format!("{:.2e}", (a - c).abs())),
                 None => ("-".into(), "-".into()),
             };
-            println!("{x:>10} {k:>3} {a:>24.17e} {c:>24} {d:>10}");
+            crate::outln!("{x:>10} {k:>3} {a:>24.17e} {c:>24} {d:>10}")?;
         }
         let c = mu_c[i].map_or("-".to_string(), |c| format!("{c:.17e}"));
-        println!("{x:>10} {:>3} {:>24.17e} {c:>24}", "mu2", mu_a[i]);
+        crate::outln!("{x:>10} {:>3} {:>24.17e} {c:>24}", "mu2", mu_a[i])?;
     }
     Ok(())
 }

@@ -21,7 +21,7 @@
 //! per second (N·m/s). `wall_time_s` = wall-clock time of the simulation including control.
 
 use super::common::print_json;
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use bks_controller::disturbance::DisturbanceSpec;
 use bks_controller::sim::Signal;
 use bks_controller::{build_controller, Controller, Recording, Scenario, CONTROLLER_NAMES};
@@ -45,8 +45,11 @@ pub struct Args {
     #[arg(long)]
     pub noise: bool,
     /// Horizon override, s.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub duration: Option<f64>,
+    /// Raise the resource bounds (control, plant and recorded steps) to their large values.
+    #[arg(long)]
+    pub allow_large: bool,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -56,18 +59,26 @@ pub struct Args {
 const STARTUP_END_S: f64 = 3.0;
 const RECOVERY_S: f64 = 0.5;
 
+/// The scenario of the run, with `--noise` and `--duration` applied and every bound of
+/// [`crate::scenario::check_simulation`] checked; errors name the file, line and key (or the
+/// flag that set the value).
 fn scenario(args: &Args) -> Result<Scenario> {
-    let mut s = match (&args.scenario, args.case) {
+    let lim = crate::limits::Limits::new(args.allow_large);
+    let (mut s, text) = match (&args.scenario, args.case) {
         (Some(path), _) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("--scenario {}: cannot read", path.display()))?;
-            crate::scenario::parse_unchecked::<Scenario>(&text, path)?
+            let text = crate::scenario::read_toml_file(path)
+                .map_err(|e| anyhow::anyhow!("--scenario {e}"))?;
+            let s = scenario_from_text(&text, path).map_err(|e| anyhow::anyhow!("--scenario {e}"))?;
+            (s, Some(text))
         }
-        (None, Some(case)) => Scenario {
-            disturbance: DisturbanceSpec::case(case),
-            ..Scenario::default()
-        },
-        (None, None) => bail!("one of --scenario FILE or --case 1..4 is required"),
+        (None, Some(case)) => (
+            Scenario {
+                disturbance: DisturbanceSpec::case(case),
+                ..Scenario::default()
+            },
+            None,
+        ),
+        (None, None) => bail!("--scenario FILE or --case 1..4: one of them is required"),
     };
     if args.noise {
         s.noise.vibration = true;
@@ -79,6 +90,52 @@ fn scenario(args: &Args) -> Result<Scenario> {
         }
         s.duration = d;
     }
+    if let Some(issue) = crate::scenario::check_simulation(&s, &lim).into_iter().next() {
+        if issue.key == "duration" && args.duration.is_some() {
+            bail!("--duration {}: {}", s.duration, issue.message);
+        }
+        match (&args.scenario, &text) {
+            (Some(path), Some(text)) => bail!(
+                "--scenario {}",
+                crate::ScenarioError {
+                    file: path.clone(),
+                    line: crate::scenario::line_of_key(text, &issue.key),
+                    key: Some(issue.key),
+                    message: issue.message,
+                }
+            ),
+            _ => bail!("--case: key `{}`: {}", issue.key, issue.message),
+        }
+    }
+    Ok(s)
+}
+
+/// Parses a scenario file's text (`file` only names it in errors): TOML errors located by span,
+/// the resource bounds of [`crate::scenario::check_simulation`] (default limits), and the
+/// controller crate's own validation (`Scenario::build`) located at its key where it names one.
+/// This is the loader `bks simulate --scenario` uses (and the fuzz target calls).
+pub fn scenario_from_text(text: &str, file: &std::path::Path) -> std::result::Result<Scenario, crate::ScenarioError> {
+    let s: Scenario = crate::scenario::parse_unchecked(text, file)?;
+    if let Some(f) = &s.robot_model {
+        bks_controller::Model::new(&f.name, &f.link, f.gravity, f.friction)
+            .map_err(|e| super::dynamics::model_error(text, file, "robot_model.", &e))?;
+    }
+    Ok(s)
+}
+
+/// Validates a scenario completely without running it: bounds, then `Scenario::build` (which
+/// allocates the recording, so the bounds come first). Errors are located in `text`.
+pub fn check_scenario_text(text: &str, file: &std::path::Path, lim: &crate::limits::Limits) -> std::result::Result<Scenario, crate::ScenarioError> {
+    let s = scenario_from_text(text, file)?;
+    if let Some(issue) = crate::scenario::check_simulation(&s, lim).into_iter().next() {
+        return Err(crate::ScenarioError {
+            file: file.to_path_buf(),
+            line: crate::scenario::line_of_key(text, &issue.key),
+            key: Some(issue.key),
+            message: issue.message,
+        });
+    }
+    s.build().map_err(|e| crate::scenario::locate_build_error(text, file, &e))?;
     Ok(s)
 }
 
@@ -140,7 +197,23 @@ pub fn metrics_json(rec: &Recording, window: [f64; 2], horizon: f64) -> Result<V
 /// Runs `bks simulate`.
 pub fn run(args: &Args) -> Result<()> {
     let sc = scenario(args)?;
-    let mut sim = sc.build().map_err(|e| anyhow::anyhow!("scenario: {e}"))?;
+    let mut source = match (&args.scenario, args.case) {
+        (Some(p), _) => format!("--scenario {}", p.display()),
+        (None, Some(c)) => format!("--case {c}"),
+        _ => String::new(),
+    };
+    if let Some(d) = args.duration {
+        source.push_str(&format!(" --duration {d}"));
+    }
+    let mut sim = match (&args.scenario, sc.build()) {
+        (_, Ok(sim)) => sim,
+        (Some(path), Err(e)) if args.duration.is_none() => {
+            let text = crate::scenario::read_toml_file(path).unwrap_or_default();
+            bail!("--scenario {}", crate::scenario::locate_build_error(&text, path, &e))
+        }
+        (Some(_), Err(e)) => bail!("{source}: {e}"),
+        (None, Err(e)) => bail!("{source}: {e}"),
+    };
     let mut ctl = build_controller(&args.controller, sim.plant().nominal(), sc.control_dt)
         .map_err(|e| anyhow::anyhow!("--controller {}: {e}", args.controller))?;
     let case = sim.plant().disturbance().case();
@@ -151,35 +224,53 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let start = std::time::Instant::now();
     sim.run(&mut ctl)
-        .map_err(|e| anyhow::anyhow!("simulation with --controller {}: {e}", ctl.name()))?;
+        .map_err(|e| {
+            anyhow::anyhow!(
+                "{source} --controller {}: simulation failed: {e}",
+                ctl.name()
+            )
+        })?;
     let wall = start.elapsed().as_secs_f64();
     let rec = sim.into_recording();
-    let metrics = metrics_json(&rec, window, sc.duration)?;
+    let metrics = metrics_json(&rec, window, sc.duration)
+        .map_err(|e| anyhow::anyhow!("{source} --controller {}: metrics: {e}", args.controller))?;
+    let obj = json!({
+        "case": case,
+        "controller": args.controller,
+        "noise": args.noise,
+        "duration_s": sc.duration,
+        "disturbance_window_s": if window[0] < sc.duration { json!([window[0], (window[1] + RECOVERY_S).min(sc.duration)]) } else { Value::Null },
+        "metrics": metrics,
+        "wall_time_s": wall,
+    });
+    // Documented nulls: no disturbance window in the run, no estimate, did not settle.
+    super::common::require_finite(
+        &obj,
+        &[
+            "disturbance_window_s",
+            "metrics.window_rms_error",
+            "metrics.estimation_rms_error",
+            "metrics.settling_time_s",
+        ],
+        &format!("{source} --controller {}", args.controller),
+    )?;
     if args.json {
-        return print_json(&json!({
-            "case": case,
-            "controller": args.controller,
-            "noise": args.noise,
-            "duration_s": sc.duration,
-            "disturbance_window_s": if window[0] < sc.duration { json!([window[0], (window[1] + RECOVERY_S).min(sc.duration)]) } else { Value::Null },
-            "metrics": metrics,
-            "wall_time_s": wall,
-        }));
+        return print_json(&obj);
     }
-    println!(
+    crate::outln!(
         "bks simulate: case {case}, controller {}, noise {}, {} s, wall time {:.3} s",
         args.controller,
         if args.noise { "on" } else { "off" },
         sc.duration,
         wall
-    );
-    println!(
+    )?;
+    crate::outln!(
         "{:<22}{}",
         "metric",
         (1..=rec.dof())
             .map(|j| format!("{:>12}", format!("joint {j}")))
             .collect::<String>()
-    );
+    )?;
     for key in [
         "rms_error",
         "max_error",
@@ -200,7 +291,7 @@ pub fn run(args: &Args) -> Result<()> {
                     .collect()
             })
             .unwrap_or_default();
-        println!("{key:<22}{row}");
+        crate::outln!("{key:<22}{row}")?;
     }
     Ok(())
 }

@@ -73,20 +73,28 @@ pub struct Args {
     /// Largest n of the curves (>= 3).
     #[arg(long, default_value_t = 200)]
     pub curves_n_max: usize,
+    /// Raise the resource bounds (degrees, grid) to their large values (README "Limits").
+    #[arg(long)]
+    pub allow_large: bool,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
 }
 
-fn parse_ns(text: &str) -> Result<Vec<usize>> {
-    parse_list("--n", text)?
-        .into_iter()
+fn parse_ns(text: &str, lim: &crate::limits::Limits) -> Result<Vec<usize>> {
+    let max = lim.table1_degree();
+    let ns = parse_list("--n", text)?;
+    if ns.len() > 100 {
+        bail!("--n: {} degrees; allowed: at most 100", ns.len());
+    }
+    ns.into_iter()
         .enumerate()
         .map(|(i, v)| {
-            if v.fract() != 0.0 || !(2.0..=1e6).contains(&v) {
+            if v.fract() != 0.0 || !(2.0..=max as f64).contains(&v) {
                 bail!(
-                    "--n: item {} is {v}; allowed: an integer in [2, 1000000]",
-                    i + 1
+                    "--n: item {} is {v}; allowed: an integer in [2, {max}] (each n builds every operator of the table){}",
+                    i + 1,
+                    lim.hint()
                 )
             }
             Ok(v as usize)
@@ -105,6 +113,7 @@ fn function_of(text: &str) -> Result<NamedFunction> {
 /// The library configuration from the flags (every flag validated here or by the library
 /// before anything is written).
 pub fn config(args: &Args) -> Result<Table1Config> {
+    let lim = crate::limits::Limits::new(args.allow_large);
     let functions = if args.functions.is_empty() {
         default_functions()
     } else {
@@ -129,8 +138,9 @@ pub fn config(args: &Args) -> Result<Table1Config> {
         o => bail!("--objective: `{o}`; allowed: max-abs, least-squares"),
     };
     if args.grid < 2 {
-        bail!("--grid: {}; allowed: an integer >= 2", args.grid);
+        bail!("--grid {}: allowed: an integer >= 2", args.grid);
     }
+    lim.at_most("--grid", args.grid, lim.points(), "grid points of the max error")?;
     for (flag, v) in [("--stancu-a", args.stancu_a), ("--stancu-b", args.stancu_b)] {
         if !(v.is_finite() && v >= 0.0) {
             bail!("{flag}: {v}; allowed: a finite number >= 0");
@@ -145,13 +155,29 @@ pub fn config(args: &Args) -> Result<Table1Config> {
     }
     if args.curves.is_some() && args.curves_n_max < 3 {
         bail!(
-            "--curves-n-max: {}; allowed: an integer >= 3",
+            "--curves-n-max {}: allowed: an integer >= 3",
             args.curves_n_max
         );
     }
+    lim.at_most(
+        "--curves-n-max",
+        args.curves_n_max,
+        lim.table1_degree(),
+        "every n up to it builds every operator",
+    )?;
+    if let Some(dir) = &args.curves {
+        if let Ok(m) = std::fs::symlink_metadata(dir) {
+            if !m.is_dir() {
+                bail!(
+                    "--curves {}: exists and is not a directory; allowed: a directory (created if missing)",
+                    dir.display()
+                );
+            }
+        }
+    }
     Ok(Table1Config {
         functions,
-        ns: parse_ns(&args.n)?,
+        ns: parse_ns(&args.n, &lim)?,
         grid: args.grid,
         optimize: args.optimize,
         stancu_a: args.stancu_a,
@@ -231,7 +257,7 @@ fn fmt_params(r: &Table1Row) -> String {
         .join(" ")
 }
 
-fn print_table(t: &Table1, cfg: &Table1Config) {
+fn print_table(t: &Table1, cfg: &Table1Config) -> Result<()> {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -272,7 +298,7 @@ fn print_table(t: &Table1, cfg: &Table1Config) {
         }
     }
     let _ = writeln!(s, "\nCaveat: {CAVEAT}");
-    print!("{s}");
+    crate::outln!("{}", s.trim_end())
 }
 
 fn slug(k: usize) -> String {
@@ -360,7 +386,14 @@ fn write_curves(dir: &Path, cfg: &Table1Config, n_max: usize) -> Result<Json> {
         n_max,
         ..CurvesConfig::default()
     };
-    let curves = error_curves(&cc).map_err(|e| anyhow!("--curves: {e}"))?;
+    let curves = error_curves(&cc);
+    if super::approx::budget_spent() {
+        bail!(
+            "--function: needs more than {} expression-node evaluations for the curves; allowed: a shorter expression or a smaller --curves-n-max",
+            crate::limits::MAX_EXPR_WORK
+        );
+    }
+    let curves = curves.map_err(|e| anyhow!("--curves: {e}"))?;
     // Render everything first, then write (nothing partial on a rendering error).
     let mut files = vec![("curves.csv".to_string(), curves_csv(&curves))];
     for (k, f) in cfg.functions.iter().enumerate() {
@@ -388,32 +421,70 @@ fn write_curves(dir: &Path, cfg: &Table1Config, n_max: usize) -> Result<Json> {
 /// Runs `bks table1`.
 pub fn run(args: &Args) -> Result<()> {
     let cfg = config(args)?;
-    let t = run_table1(&cfg).map_err(|e| anyhow!("table1: {e}"))?;
+    let t = run_table1(&cfg);
+    if super::approx::budget_spent() {
+        bail!(
+            "--function: needs more than {} expression-node evaluations for this table; allowed: a shorter expression, fewer --n or a smaller --grid",
+            crate::limits::MAX_EXPR_WORK
+        );
+    }
+    let t = t.map_err(|e| match args.functions.is_empty() {
+        true => anyhow!("table1: {e}"),
+        false => anyhow!("--function: table1: {e}"),
+    })?;
     let curves = match &args.curves {
         Some(dir) => Some(write_curves(dir, &cfg, args.curves_n_max)?),
         None => None,
     };
-    if args.json {
-        let paper: Vec<Json> = PAPER_TABLE1
-            .iter()
-            .map(|(op, a, b)| json!({"operator": op, "n6": a, "n40": b}))
-            .collect();
-        print_json(&json!({
-            "rows": t.rows.iter().map(row_json).collect::<Vec<_>>(),
-            "grid": t.grid,
-            "stancu_a": t.stancu_a,
-            "stancu_b": t.stancu_b,
-            "bks_paper_like": args.bks_paper_like,
-            "functions": cfg.functions.iter().map(|f| f.name().to_string()).collect::<Vec<_>>(),
-            "paper_table1": paper,
-            "caveat": CAVEAT,
-            "smallest": smallest_json(&t, &cfg),
-            "curves": curves,
-        }))
+    let paper: Vec<Json> = PAPER_TABLE1
+        .iter()
+        .map(|(op, a, b)| json!({"operator": op, "n6": a, "n40": b}))
+        .collect();
+    let obj = json!({
+        "rows": t.rows.iter().map(row_json).collect::<Vec<_>>(),
+        "grid": t.grid,
+        "stancu_a": t.stancu_a,
+        "stancu_b": t.stancu_b,
+        "bks_paper_like": args.bks_paper_like,
+        "functions": cfg.functions.iter().map(|f| f.name().to_string()).collect::<Vec<_>>(),
+        "paper_table1": paper,
+        "caveat": CAVEAT,
+        "smallest": smallest_json(&t, &cfg),
+        "curves": curves,
+    });
+    let input = if args.functions.is_empty() {
+        format!("the default functions, --n {}", args.n)
     } else {
-        print_table(&t, &cfg);
+        format!(
+            "--function {} --n {}",
+            args.functions
+                .iter()
+                .map(|f| format!("`{}`", super::common::shorten(f, 40)))
+                .collect::<Vec<_>>()
+                .join(" "),
+            args.n
+        )
+    };
+    // Documented nulls: no paper number for a row, no solver for a fixed-shape row, no curves.
+    super::common::require_finite(
+        &obj,
+        &[
+            "rows.paper_max_abs_error",
+            "rows.solver",
+            "paper_table1.n6",
+            "paper_table1.n40",
+            "smallest.paper_params",
+            "smallest.all_rows",
+            "curves",
+        ],
+        &input,
+    )?;
+    if args.json {
+        print_json(&obj)
+    } else {
+        print_table(&t, &cfg)?;
         if let Some(c) = curves {
-            println!("curves written to {}", c["dir"].as_str().unwrap_or(""));
+            crate::outln!("curves written to {}", c["dir"].as_str().unwrap_or(""))?;
         }
         Ok(())
     }

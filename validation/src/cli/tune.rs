@@ -29,6 +29,10 @@ pub struct Args {
     pub json: bool,
 }
 
+/// Largest accepted |G_θ(1) − 1| of the computed design (exactly 0 in exact arithmetic, SPEC
+/// §3): off by more than this, the evaluation has lost at least 10 of its 16 digits.
+const DC_GAIN_TOL: f64 = 1e-6;
+
 /// Names the flag behind a library error, so the one stderr line points at what to change.
 fn flag_of(e: &TuneError) -> &'static str {
     match e {
@@ -41,6 +45,13 @@ fn flag_of(e: &TuneError) -> &'static str {
 
 /// Builds the validated design from the arguments (exactly one of --s / --lambda).
 fn design(args: &Args) -> Result<Gains> {
+    let (lo, hi) = crate::limits::TUNE_DT_RANGE;
+    if !(args.dt >= lo && args.dt <= hi) {
+        bail!(
+            "--dt {}: allowed: a sampling period in [{lo:e}, {hi:e}] s (the gain 2*gamma/T^2 must stay finite)",
+            args.dt
+        );
+    }
     let g = match (args.s, args.lambda) {
         (Some(s), None) => Gains::from_s(s, args.dt),
         (None, Some(l)) => Gains::from_tracking_index(l, args.dt),
@@ -59,8 +70,7 @@ pub fn run(args: &Args) -> Result<()> {
     let vr = variance_reduction(&g);
     let poles: Vec<[f64; 2]> = v.closed_form.iter().map(|z| [z.re, z.im]).collect();
     let moduli: Vec<f64> = v.closed_form.iter().map(|z| z.norm()).collect();
-    if args.json {
-        let value = json!({
+    let value = json!({
             "s": g.s(),
             "tracking_index": g.tracking_index(),
             "dt": g.dt(),
@@ -81,34 +91,53 @@ pub fn run(args: &Args) -> Result<()> {
                 "acceleration": r.acceleration,
             })),
         });
+    let input = match (args.s, args.lambda) {
+        (Some(s), _) => format!("--s {s} --dt {}", args.dt),
+        (_, Some(l)) => format!("--lambda {l} --dt {}", args.dt),
+        _ => String::new(),
+    };
+    // SPEC §3: every s in (0, 1) gives a stable observer with G_θ(1) = 1. A computed result that
+    // says otherwise has lost its accuracy in floating point (s → 1 squeezes the poles onto the
+    // unit circle); refuse it instead of printing a wrong "stable: false".
+    if !stable || (dc_gain - 1.0).abs() > DC_GAIN_TOL {
+        bail!(
+            "{}: the computed design is not numerically reliable here (spectral radius {:.12}, Jury {}, DC gain {dc_gain:.12}; exact: < 1, stable, 1 within {DC_GAIN_TOL:e}); allowed: s farther from 1 (smaller --s or larger --lambda)",
+            if args.s.is_some() { format!("--s {}", g.s()) } else { format!("--lambda {}", g.tracking_index()) },
+            v.spectral_radius,
+            if v.jury_stable { "stable" } else { "unstable" },
+        );
+    }
+    // `variance_reduction` is null where the closed form has no finite value (documented).
+    super::common::require_finite(&value, &["variance_reduction"], &input)?;
+    if args.json {
         return super::common::print_json(&value);
     }
     let k = g.gain();
-    println!("alpha-beta-gamma observer (SPEC §3), T = {} s", g.dt());
-    println!("  s               {:.15}", g.s());
-    println!("  tracking index  {:.15e}", g.tracking_index());
-    println!(
+    crate::outln!("alpha-beta-gamma observer (SPEC §3), T = {} s", g.dt())?;
+    crate::outln!("  s               {:.15}", g.s())?;
+    crate::outln!("  tracking index  {:.15e}", g.tracking_index())?;
+    crate::outln!(
         "  alpha beta gamma  {:.15}  {:.15}  {:.15}",
         g.alpha(),
         g.beta(),
         g.gamma()
-    );
-    println!(
+    )?;
+    crate::outln!(
         "  K = [alpha, beta/T, 2 gamma/T^2]  [{:.10}, {:.10}, {:.10}]",
         k[0], k[1], k[2]
-    );
+    )?;
     for (z, m) in v.closed_form.iter().zip(&moduli) {
-        println!("  pole  {:+.12} {:+.12}j   |z| = {:.12}", z.re, z.im, m);
+        crate::outln!("  pole  {:+.12} {:+.12}j   |z| = {:.12}", z.re, z.im, m)?;
     }
-    println!(
+    crate::outln!(
         "  spectral radius {:.12}   stable {}   DC gain {:.15}   3-way pole agreement {:.1e}",
         v.spectral_radius, stable, dc_gain, v.max_discrepancy
-    );
+    )?;
     if let Some(r) = vr {
-        println!(
+        crate::outln!(
             "  noise variance reduction: position {:.6e}, velocity*T^2 {:.6e}, acceleration*T^4 {:.6e}",
             r.position, r.velocity, r.acceleration
-        );
+        )?;
     }
     Ok(())
 }

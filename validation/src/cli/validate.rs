@@ -21,6 +21,9 @@ pub struct Args {
     /// Monte Carlo seeds for the robustness runs (default: 50, or 8 with --quick).
     #[arg(long, value_name = "N")]
     pub seeds: Option<usize>,
+    /// Raise the bound on --seeds to its large value (README "Limits").
+    #[arg(long)]
+    pub allow_large: bool,
     /// Print exactly one JSON object on stdout (the summary, plus `out` and `wall_time_s`).
     #[arg(long)]
     pub json: bool,
@@ -29,23 +32,30 @@ pub struct Args {
 /// Runs `bks validate`.
 pub fn run(args: &Args) -> Result<()> {
     let start = Instant::now();
-    if args.out.as_os_str().is_empty() {
-        bail!("--out: empty path; allowed: a directory path");
-    }
     let mut cfg = SuiteConfig::new(args.quick);
     if let Some(n) = args.seeds {
         if n == 0 {
-            bail!("--seeds: 0; allowed: an integer >= 1");
+            bail!("--seeds 0: allowed: an integer >= 1");
         }
+        let lim = crate::limits::Limits::new(args.allow_large);
+        lim.at_most(
+            "--seeds",
+            n,
+            lim.seeds(),
+            "each seed runs the robustness simulations once",
+        )?;
         cfg.seeds = n;
     }
+    // Refuse a bad --out and prove the location writable before the suite runs.
+    let out = crate::outdir::OutDir::prepare(&args.out)?;
     if args.json {
         cfg.progress = Progress::Hidden;
     }
     let report = suite::run(&cfg).context("validation suite")?;
-    let paths = report
-        .write(&args.out)
-        .with_context(|| format!("--out {}", args.out.display()))?;
+    let rendered = report
+        .render()
+        .with_context(|| format!("--out {}: rendering the report", args.out.display()))?;
+    let paths = out.commit(&rendered)?;
     let files: Vec<String> = paths
         .iter()
         .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().to_string()))
@@ -61,15 +71,15 @@ pub fn run(args: &Args) -> Result<()> {
         }
         crate::cli::common::print_json(&v)?;
     } else {
-        println!("{:<4} {:<50} evidence", "id", "verdict");
+        crate::outln!("{:<4} {:<50} evidence", "id", "verdict")?;
         for c in &summary.claims {
             let mut ev = c.evidence.clone();
             if ev.chars().count() > 100 {
                 ev = ev.chars().take(97).collect::<String>() + "...";
             }
-            println!("{:<4} {:<50} {}", c.id, c.verdict.to_string(), ev);
+            crate::outln!("{:<4} {:<50} {}", c.id, c.verdict.to_string(), ev)?;
         }
-        println!(
+        crate::outln!(
             "report: {}/index.html ({} files, {:.1} s{})",
             args.out.display(),
             summary
@@ -78,7 +88,7 @@ pub fn run(args: &Args) -> Result<()> {
                 .max(report.figures.len() + report.csvs.len() + 3),
             wall,
             if args.quick { ", --quick" } else { "" }
-        );
+        )?;
     }
     Ok(())
 }

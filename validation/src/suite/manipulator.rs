@@ -70,6 +70,14 @@ pub trait ClosedLoop: Sync {
     }
     /// Performs one run.
     fn run(&self, spec: &RunSpec) -> std::result::Result<RunRecord, String>;
+    /// The deterministic cost model of `controller`'s disturbance estimator: floating-point
+    /// operations per control step, all joints, as `[lower, upper]` bounds (equal when the cost
+    /// does not depend on the data), or `None` when it is not modelled. C8 is decided on the
+    /// lower bounds (see `c8`); wall-clock times only go to `timings`.
+    fn estimator_flops_per_step(&self, controller: &str) -> Option<[f64; 2]> {
+        let _ = controller;
+        None
+    }
 }
 
 /// What to run.
@@ -631,12 +639,23 @@ fn robustness_section(
     Ok(())
 }
 
+/// C8 "the method costs more computation (measure how much)".
+///
+/// The verdict is decided on the deterministic cost model of
+/// [`ClosedLoop::estimator_flops_per_step`] (floating-point operations of the estimator per
+/// control step; the rest of the controller is the same code for raw and both BKS readings), with
+/// the rule [`DecisionRule::DETERMINISTIC`] on the lower bounds: it cannot change between two runs
+/// of the same code. The wall-clock cost per step (median of `reps` interleaved repetitions) is
+/// still measured — "how much" in seconds — but only reported: in the section's table and in
+/// `summary.json`'s `timings` (`c8.<controller>.whole_step_s`, `c8.<controller>.controller_s`),
+/// never in the claim's evidence or comparisons. Without a cost model (a simulator that does not
+/// provide one) the verdict falls back to the timings, and the rule says so.
 fn c8(sim: &dyn ClosedLoop, plan: &Plan, part: &mut Part) -> Result<()> {
     let Some((case, reps)) = plan.timing else {
         return Ok(());
     };
     // Sequential and interleaved (raw, bks-smooth, bks-adaptive, raw, …) so that machine load
-    // affects all alike; the minimum over repetitions estimates the unloaded cost.
+    // affects all alike.
     let ctls = [RAW, BKS_SMOOTH, BKS_ADAPTIVE];
     let mut cost: Vec<Vec<f64>> = vec![Vec::new(); ctls.len()];
     let mut ctl_cost: Vec<Vec<f64>> = vec![Vec::new(); ctls.len()];
@@ -666,73 +685,126 @@ fn c8(sim: &dyn ClosedLoop, plan: &Plan, part: &mut Part) -> Result<()> {
             }
         }
     }
-    let rule = DecisionRule::CLOSED_LOOP;
+    let model: Option<Vec<[f64; 2]>> = ctls
+        .iter()
+        .map(|c| sim.estimator_flops_per_step(c))
+        .collect();
+    let med = |v: &[f64]| median(v).unwrap_or(f64::NAN);
     let use_ctl = ctl_cost.iter().all(|v| v.len() == cost[0].len());
-    let metric_vals = if use_ctl { &ctl_cost } else { &cost };
-    let metric_name = if use_ctl {
+    let times = if use_ctl { &ctl_cost } else { &cost };
+    let time_name = if use_ctl {
         "controller+estimator time per step (median call)"
     } else {
         "closed-loop wall time per step"
     };
-    let mut comps = Vec::new();
-    let mut ev = Vec::new();
     let mut t = Table::new(
         format!(
-            "Cost per control step, median of {} sequential repetitions [µs]",
+            "Cost per control step: estimator operations (cost model) and wall-clock time, median of {} sequential repetitions [µs]",
             reps
         ),
         &[
             "controller",
-            "whole step",
-            "controller + estimator",
-            "ratio to raw",
+            "estimator flops / step",
+            "whole step [µs]",
+            "controller + estimator [µs]",
+            "time ratio to raw",
         ],
     );
-    let med = |v: &[f64]| median(v).unwrap_or(f64::NAN);
     for (i, ctl) in ctls.iter().enumerate() {
-        let ratio = med(&metric_vals[i]) / med(&metric_vals[0]);
+        part.timings
+            .insert(format!("c8.{ctl}.whole_step_s"), med(&cost[i]));
+        if !ctl_cost[i].is_empty() {
+            part.timings
+                .insert(format!("c8.{ctl}.controller_s"), med(&ctl_cost[i]));
+        }
+        let flops = match &model {
+            Some(m) if m[i][0] == m[i][1] => format!("{}", m[i][0]),
+            Some(m) => format!("{}–{}", m[i][0], m[i][1]),
+            None => "—".into(),
+        };
         t.row(vec![
             ctl.to_string(),
+            flops,
             format!("{:.2}", med(&cost[i]) * 1e6),
             if ctl_cost[i].is_empty() {
                 "—".into()
             } else {
                 format!("{:.2}", med(&ctl_cost[i]) * 1e6)
             },
-            format!("{ratio:.2}"),
+            format!("{:.2}", med(&times[i]) / med(&times[0])),
         ]);
-        if i > 0 {
-            // Candidate = without BKS: "better" (cheaper) means BKS costs more, i.e. C8 holds.
-            let c = Comparison::new(
-                &[("estimator", ctl)],
-                &format!("{metric_name}: raw vs {ctl}"),
-                &metric_vals[0],
-                &metric_vals[i],
-                rule,
-            )?;
-            ev.push(format!(
-                "{ctl} {:.2} µs vs raw {:.2} µs per step ({metric_name}, x{ratio:.2})",
-                c.result.baseline_median * 1e6,
-                c.result.candidate_median * 1e6
-            ));
-            comps.push(c);
-        }
     }
+    let mut comps = Vec::new();
+    let mut ev = Vec::new();
+    let rule_text = match &model {
+        Some(m) => {
+            let rule = DecisionRule::DETERMINISTIC;
+            for (i, ctl) in ctls.iter().enumerate().skip(1) {
+                // Candidate = without BKS: "better" (cheaper) means BKS costs more: C8 holds.
+                comps.push(Comparison::new(
+                    &[("estimator", ctl)],
+                    &format!("estimator flops per control step (cost model, lower bound): raw vs {ctl}"),
+                    &[m[0][0]],
+                    &[m[i][0]],
+                    rule,
+                )?);
+                let range = if m[i][0] == m[i][1] {
+                    format!("{}", m[i][0])
+                } else {
+                    format!("{}–{}", m[i][0], m[i][1])
+                };
+                ev.push(format!(
+                    "{ctl} {range} vs raw {} estimator flops per control step",
+                    m[0][0]
+                ));
+            }
+            format!(
+                    "deterministic cost model (estimator floating-point operations per control step, lower bounds; wall-clock times only in timings.c8.*); holds if raw is cheaper than the BKS estimator: {}",
+                    rule.describe()
+            )
+        }
+        None => {
+            let rule = DecisionRule::CLOSED_LOOP;
+            for (i, ctl) in ctls.iter().enumerate().skip(1) {
+                comps.push(Comparison::new(
+                    &[("estimator", ctl)],
+                    &format!("{time_name}: raw vs {ctl}"),
+                    &times[0],
+                    &times[i],
+                    rule,
+                )?);
+                ev.push(format!("{ctl} vs raw: {time_name}"));
+            }
+            format!(
+                    "{time_name} (no cost model: a timing verdict, which machine load can change), {reps} interleaved sequential repetitions; holds if raw is cheaper than the BKS estimator: {}",
+                    rule.describe()
+            )
+        }
+    };
     part.claims.push(ClaimResult::from_comparisons(
         "C8",
         claim_text("C8"),
-        &format!("{metric_name}, {reps} interleaved sequential repetitions; holds if raw is cheaper than the BKS estimator: {}", rule.describe()),
-        format!("{}.", ev.join("; ")),
+        &rule_text,
+        format!(
+            "{}. Measured wall-clock cost per step in summary.json timings.c8.* and the report's table.",
+            ev.join("; ")
+        ),
         comps,
     ));
-    part.metrics.insert(
-        "c8_cost_per_step_s".into(),
-        json!(ctls.iter().enumerate().map(|(i, c)| (c.to_string(), json!({"whole_step": med(&cost[i]), "controller": if ctl_cost[i].is_empty() { json!(null) } else { json!(med(&ctl_cost[i])) }}))).collect::<serde_json::Map<_, _>>()),
-    );
+    if let Some(m) = &model {
+        part.metrics.insert(
+            "c8_estimator_flops_per_step".into(),
+            json!(ctls
+                .iter()
+                .zip(m)
+                .map(|(c, r)| (c.to_string(), json!({"lower": r[0], "upper": r[1]})))
+                .collect::<serde_json::Map<_, _>>()),
+        );
+    }
     part.sections.push(Section {
         title: "Computation cost (C8)".into(),
         paragraphs: vec![format!(
-            "Case {case}, one thread, {reps} repetitions per controller, interleaved."
+            "Case {case}, one thread, {reps} repetitions per controller, interleaved. The verdict uses the estimators' operation counts (deterministic); the times are the measured answer to \"how much\" on this machine and load."
         )],
         tables: vec![t],
         figures: Vec::new(),
@@ -1056,6 +1128,14 @@ mod tests {
                 control_time_s: None,
                 steps: n,
             })
+        }
+        fn estimator_flops_per_step(&self, controller: &str) -> Option<[f64; 2]> {
+            match controller {
+                RAW => Some([0.0, 0.0]),
+                BKS_SMOOTH => Some([42.0, 252.0]),
+                BKS_ADAPTIVE => Some([147.0, 147.0]),
+                _ => None,
+            }
         }
     }
 

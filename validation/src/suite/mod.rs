@@ -74,6 +74,9 @@ pub struct Part {
     pub metrics: serde_json::Map<String, serde_json::Value>,
     /// Components used and their status.
     pub components: BTreeMap<String, String>,
+    /// Wall-clock measurements (s) for `summary.json`'s `timings` section — the only place a
+    /// load-dependent number goes; no verdict reads them.
+    pub timings: BTreeMap<String, f64>,
 }
 
 impl Part {
@@ -85,6 +88,7 @@ impl Part {
         self.csvs.extend(other.csvs);
         self.metrics.extend(other.metrics);
         self.components.extend(other.components);
+        self.timings.extend(other.timings);
     }
 }
 
@@ -157,6 +161,7 @@ pub fn run(cfg: &SuiteConfig) -> Result<Report> {
             .position(|(id, _)| *id == c.id)
             .unwrap_or(usize::MAX)
     });
+    timings.extend(std::mem::take(&mut all.timings));
     timings.insert("total".into(), start.elapsed().as_secs_f64());
     Ok(Report {
         title: "BKS validation report".into(),

@@ -178,7 +178,44 @@ impl Puma {
     }
 }
 
+/// Floating-point operations per joint per control step of the estimators of
+/// `build_controller`'s defaults, counted from their update loops (C8's cost model; the rest of
+/// the controller — observer, computed torque — is the same code for all three):
+/// * `raw`: D̂ = r, a copy: 0;
+/// * `bks-smooth`: D̂_j = Σ_{i<m} w_i r_i, one multiply and one add per window sample, m between
+///   the window after a restart (`min_window`) and the full window (`window`): 2·m;
+/// * `bks-adaptive`: per basis function (`basis_evaluator().len()` of them) the leakage law
+///   w += g·(z·s − σ·w) (3 multiplies, 1 subtract, 1 add) and the dot product Σ w·z (1 multiply,
+///   1 add): 7 per basis function.
+///
+/// `None` for other controllers or when the defaults cannot be built.
+pub fn estimator_flops_per_joint(controller: &str) -> Option<[f64; 2]> {
+    use bks_controller::estimator::{BksAdaptiveConfig, BksSmoothConfig, WeightLaw};
+    match controller {
+        "raw" => Some([0.0, 0.0]),
+        "bks-smooth" => {
+            let c = BksSmoothConfig::default();
+            Some([2.0 * c.min_window as f64, 2.0 * c.window as f64])
+        }
+        "bks-adaptive" => {
+            let c = BksAdaptiveConfig::default();
+            if !matches!(c.law, WeightLaw::Leakage { .. }) {
+                return None;
+            }
+            let op = bks_operators::Operator::new(c.operator).ok()?;
+            let nb = op.basis_evaluator().len() as f64;
+            Some([7.0 * nb, 7.0 * nb])
+        }
+        _ => None,
+    }
+}
+
 impl ClosedLoop for Puma {
+    fn estimator_flops_per_step(&self, controller: &str) -> Option<[f64; 2]> {
+        let n = self.scenarios.first()?.true_model().ok()?.dof() as f64;
+        estimator_flops_per_joint(controller).map(|[lo, hi]| [lo * n, hi * n])
+    }
+
     fn horizon(&self) -> f64 {
         if self.quick {
             4.0

@@ -17,9 +17,9 @@
 pub mod cli;
 pub mod error;
 pub mod limits;
-pub mod outdir;
 pub mod metrics;
 pub mod montecarlo;
+pub mod outdir;
 pub mod report;
 pub mod scenario;
 pub mod stats;

@@ -68,10 +68,11 @@ pub const MAX_EXPR_LEN: usize = 4_096;
 /// operators together (the parser and evaluator recurse once per level).
 pub const MAX_EXPR_DEPTH: usize = 64;
 /// Work budget of one command's `--function` evaluations, in expression-tree node evaluations
-/// (evaluations × nodes). A count, not a timer, so the same input always gets the same answer;
-/// evalexpr evaluates roughly 10⁷–10⁸ nodes per second here, so the budget is tens of seconds at
-/// most (README "Limits").
-pub const MAX_EXPR_WORK: u64 = 1_000_000_000;
+/// (evaluations × nodes). A count, not a timer, so the same input always gets the same answer.
+/// evalexpr manages about 10⁶ node evaluations per second on the loaded reference machine
+/// (a 100-term sum at n = 200: 1.26 s), a few times more when idle, so the budget caps a command
+/// at well under a minute; `sin(10.0*x)` at n = 10 000 needs about 2·10⁶.
+pub const MAX_EXPR_WORK: u64 = 50_000_000;
 /// Sampling period of `bks tune --dt`, s: the gains are [α, β/T, 2γ/T²], so T must keep T⁻²
 /// finite and well away from overflow (T ≥ 1e-9 s → 2γ/T² ≤ 2e18) and be a sampling period, not
 /// a geological age (T ≤ 1e3 s).
@@ -139,10 +140,7 @@ impl Limits {
     /// Checks `value ≤ bound` for `flag`, with `what` explaining the bound (e.g. "≈ 80 MB").
     pub fn at_most(&self, flag: &str, value: usize, bound: usize, what: &str) -> Result<()> {
         if value > bound {
-            bail!(
-                "{flag} {value}: at most {bound} ({what}){}",
-                self.hint()
-            );
+            bail!("{flag} {value}: at most {bound} ({what}){}", self.hint());
         }
         Ok(())
     }
@@ -157,8 +155,8 @@ impl Limits {
 /// name `what`, the path and the bound.
 pub fn read_text_file(what: &str, path: &Path, cap: u64) -> Result<String> {
     let shown = path.display();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| anyhow::anyhow!("{what} {shown}: cannot read: {e}"))?;
+    let meta =
+        std::fs::metadata(path).map_err(|e| anyhow::anyhow!("{what} {shown}: cannot read: {e}"))?;
     let ft = meta.file_type();
     if !ft.is_file() {
         let kind = file_kind(&ft);
@@ -187,7 +185,9 @@ pub fn read_text_file(what: &str, path: &Path, cap: u64) -> Result<String> {
         .read_to_end(&mut bytes)
         .map_err(|e| anyhow::anyhow!("{what} {shown}: cannot read: {e}"))?;
     if bytes.len() as u64 > cap {
-        bail!("{what} {shown}: grew past {cap} bytes while being read; allowed: at most {cap} bytes");
+        bail!(
+            "{what} {shown}: grew past {cap} bytes while being read; allowed: at most {cap} bytes"
+        );
     }
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
@@ -268,7 +268,10 @@ mod tests {
         let f = dir.join("big.csv");
         std::fs::write(&f, vec![b'1'; 101]).unwrap();
         let e = read_text_file("--samples", &f, 100).unwrap_err();
-        assert!(e.to_string().contains("101 bytes; allowed: at most 100"), "{e}");
+        assert!(
+            e.to_string().contains("101 bytes; allowed: at most 100"),
+            "{e}"
+        );
         std::fs::write(&f, vec![b'1'; 100]).unwrap();
         assert_eq!(read_text_file("--samples", &f, 100).unwrap().len(), 100);
         std::fs::write(&f, b"ok\n\xff").unwrap();

@@ -56,7 +56,9 @@ fn clap_line(rendered: &str) -> String {
         .take_while(|l| !l.trim().is_empty() && !l.starts_with("Usage:"))
         .collect();
     let line = one_line(&head.join("\n"));
-    let line = line.trim_start_matches("error: ").to_string();
+    let line = line.trim_start_matches("error: ");
+    // clap quotes the offending argument; a 20 000-character one is cut, the line stays readable.
+    let line = cli::common::shorten(line, 400);
     if line.is_empty() {
         "invalid arguments".into()
     } else {

@@ -166,17 +166,20 @@ impl OutDir {
                 Err(e) if matches!(e.raw_os_error(), Some(22) | Some(38) | Some(95)) => {
                     // EINVAL / ENOSYS / EOPNOTSUPP: no RENAME_EXCHANGE here; two renames.
                     let aside = self.staging.with_extension("old");
-                    std::fs::rename(&self.target, &aside)
-                        .with_context(|| format!("--out {shown}: moving the previous report aside"))?;
+                    std::fs::rename(&self.target, &aside).with_context(|| {
+                        format!("--out {shown}: moving the previous report aside")
+                    })?;
                     if let Err(e) = std::fs::rename(&self.staging, &self.target) {
                         let _ = std::fs::rename(&aside, &self.target);
-                        return Err(e).with_context(|| format!("--out {shown}: renaming into place"));
+                        return Err(e)
+                            .with_context(|| format!("--out {shown}: renaming into place"));
                     }
                     self.committed = true;
                     let _ = std::fs::remove_dir_all(&aside);
                 }
                 Err(e) => {
-                    return Err(e).with_context(|| format!("--out {shown}: replacing the previous report"))
+                    return Err(e)
+                        .with_context(|| format!("--out {shown}: replacing the previous report"))
                 }
             }
         } else {
@@ -213,7 +216,10 @@ fn clean_stale(parent: &Path, name: &str) {
         let f = e.file_name().to_string_lossy().into_owned();
         let (rest, legacy) = if let Some(r) = f.strip_prefix(&mine) {
             (r.trim_end_matches(".old"), false)
-        } else if let Some(r) = f.strip_prefix(&old_tmp).or_else(|| f.strip_prefix(&old_old)) {
+        } else if let Some(r) = f
+            .strip_prefix(&old_tmp)
+            .or_else(|| f.strip_prefix(&old_old))
+        {
             (r, true)
         } else {
             continue;
@@ -280,10 +286,16 @@ mod tests {
         let base = tmp("replace");
         let out = base.join("rep");
         OutDir::prepare(&out).unwrap().commit(&files("1")).unwrap();
-        assert_eq!(std::fs::read_to_string(out.join("summary.json")).unwrap(), "1");
+        assert_eq!(
+            std::fs::read_to_string(out.join("summary.json")).unwrap(),
+            "1"
+        );
         assert!(out.join(MARKER).is_file());
         OutDir::prepare(&out).unwrap().commit(&files("2")).unwrap();
-        assert_eq!(std::fs::read_to_string(out.join("summary.json")).unwrap(), "2");
+        assert_eq!(
+            std::fs::read_to_string(out.join("summary.json")).unwrap(),
+            "2"
+        );
         let left: Vec<_> = std::fs::read_dir(&base).unwrap().flatten().collect();
         assert_eq!(left.len(), 1, "no staging left: {left:?}");
         let _ = std::fs::remove_dir_all(&base);
@@ -294,14 +306,23 @@ mod tests {
         let base = tmp("refuse");
         let f = base.join("file");
         std::fs::write(&f, "precious").unwrap();
-        assert!(OutDir::prepare(&f).unwrap_err().to_string().contains("not a directory"));
+        assert!(OutDir::prepare(&f)
+            .unwrap_err()
+            .to_string()
+            .contains("not a directory"));
         let d = base.join("dir");
         std::fs::create_dir(&d).unwrap();
         std::fs::write(d.join("notes"), "mine").unwrap();
-        assert!(OutDir::prepare(&d).unwrap_err().to_string().contains("not a bks report"));
+        assert!(OutDir::prepare(&d)
+            .unwrap_err()
+            .to_string()
+            .contains("not a bks report"));
         let l = base.join("link");
         std::os::unix::fs::symlink(&d, &l).unwrap();
-        assert!(OutDir::prepare(&l).unwrap_err().to_string().contains("symbolic link"));
+        assert!(OutDir::prepare(&l)
+            .unwrap_err()
+            .to_string()
+            .contains("symbolic link"));
         let r = base.join("rep");
         OutDir::prepare(&r).unwrap().commit(&files("1")).unwrap();
         std::fs::write(r.join("my.txt"), "mine").unwrap();

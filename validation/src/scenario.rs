@@ -250,10 +250,7 @@ pub fn read_toml_file(path: &Path) -> Result<String, ScenarioError> {
 /// Resource and range checks of one closed-loop run (`bks simulate`, and reusable by `bks
 /// sweep`): every quantity that sizes an allocation or a loop is bounded by
 /// [`crate::limits::Limits`] before the simulator is built. Issues name the scenario key.
-pub fn check_simulation(
-    s: &bks_controller::Scenario,
-    lim: &crate::limits::Limits,
-) -> Vec<Issue> {
+pub fn check_simulation(s: &bks_controller::Scenario, lim: &crate::limits::Limits) -> Vec<Issue> {
     use bks_controller::sim::IntegratorSpec;
     let mut v = Vec::new();
     for (key, x) in [
@@ -262,7 +259,10 @@ pub fn check_simulation(
         ("plant_dt", s.plant_dt),
     ] {
         if !(x.is_finite() && x > 0.0) {
-            v.push(Issue::new(key, format!("is {x}; allowed: a finite number > 0 s")));
+            v.push(Issue::new(
+                key,
+                format!("is {x}; allowed: a finite number > 0 s"),
+            ));
         }
     }
     if !v.is_empty() {
@@ -278,14 +278,24 @@ pub fn check_simulation(
     if steps > lim.control_steps() as f64 {
         v.push(Issue::new(
             "duration",
-            over("duration / control_dt", steps, lim.control_steps(), "control steps"),
+            over(
+                "duration / control_dt",
+                steps,
+                lim.control_steps(),
+                "control steps",
+            ),
         ));
     }
     let plant_steps = s.duration / s.plant_dt;
     if plant_steps > lim.plant_steps() as f64 {
         v.push(Issue::new(
             "plant_dt",
-            over("duration / plant_dt", plant_steps, lim.plant_steps(), "plant steps (the vibration-noise table has 2 samples per plant step)"),
+            over(
+                "duration / plant_dt",
+                plant_steps,
+                lim.plant_steps(),
+                "plant steps (the vibration-noise table has 2 samples per plant step)",
+            ),
         ));
     }
     if matches!(s.integrator, IntegratorSpec::Rk4) {
@@ -304,10 +314,16 @@ pub fn check_simulation(
         // Below ~100 ε the error estimate is rounding noise and the step size collapses.
         let floor = 100.0 * f64::EPSILON;
         if !(rtol.is_finite() && rtol >= floor && rtol <= 1.0) {
-            v.push(Issue::new("integrator.rtol", format!("is {rtol}; allowed: [{floor:e}, 1]")));
+            v.push(Issue::new(
+                "integrator.rtol",
+                format!("is {rtol}; allowed: [{floor:e}, 1]"),
+            ));
         }
         if !(atol.is_finite() && atol > 0.0 && atol <= 1.0) {
-            v.push(Issue::new("integrator.atol", format!("is {atol}; allowed: (0, 1]")));
+            v.push(Issue::new(
+                "integrator.atol",
+                format!("is {atol}; allowed: (0, 1]"),
+            ));
         }
     }
     if s.record_every == 0 {
@@ -323,9 +339,15 @@ pub fn check_simulation(
             ),
         ));
     }
-    for (key, x) in [("limits.q_max", s.limits.q_max), ("limits.qd_max", s.limits.qd_max)] {
+    for (key, x) in [
+        ("limits.q_max", s.limits.q_max),
+        ("limits.qd_max", s.limits.qd_max),
+    ] {
         if !(x.is_finite() && x > 0.0) {
-            v.push(Issue::new(key, format!("is {x}; allowed: a finite number > 0")));
+            v.push(Issue::new(
+                key,
+                format!("is {x}; allowed: a finite number > 0"),
+            ));
         }
     }
     if s.disturbance.case > 4 {
@@ -342,9 +364,9 @@ pub fn check_simulation(
 pub fn locate_build_error(text: &str, file: &Path, e: &bks_controller::Error) -> ScenarioError {
     use bks_controller::Error as E;
     let what: Option<&str> = match e {
-        E::InvalidParameter { what, .. } | E::WrongLength { what, .. } | E::NonFinite { what, .. } => {
-            Some(*what)
-        }
+        E::InvalidParameter { what, .. }
+        | E::WrongLength { what, .. }
+        | E::NonFinite { what, .. } => Some(*what),
         _ => None,
     };
     let key = what.and_then(|w| {
@@ -370,10 +392,17 @@ pub fn locate_build_error(text: &str, file: &Path, e: &bks_controller::Error) ->
     let key = key.or_else(|| {
         // Errors of the parts name their part in free text.
         let msg = e.to_string();
-        ["noise", "nominal", "disturbance", "reference", "robot_model", "limits"]
-            .iter()
-            .find(|k| msg.contains(**k))
-            .map(|k| k.to_string())
+        [
+            "noise",
+            "nominal",
+            "disturbance",
+            "reference",
+            "robot_model",
+            "limits",
+        ]
+        .iter()
+        .find(|k| msg.contains(**k))
+        .map(|k| k.to_string())
     });
     ScenarioError {
         file: file.to_path_buf(),
@@ -502,6 +531,46 @@ dt = 0.0005
                 .starts_with("/nonexistent/dir/s.toml: cannot read"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn simulation_bounds_are_checked_before_building() {
+        use crate::limits::Limits;
+        let (small, large) = (Limits::new(false), Limits::new(true));
+        let mut s = bks_controller::Scenario::default();
+        assert!(
+            check_simulation(&s, &small).is_empty(),
+            "the reference run is within bounds"
+        );
+        s.duration = 3600.0; // 3.6e6 control steps at 1 kHz
+        let v = check_simulation(&s, &small);
+        assert_eq!(v[0].key, "duration", "{v:?}");
+        assert!(v[0].message.contains("--allow-large"), "{v:?}");
+        s.record_every = 100;
+        assert!(
+            check_simulation(&s, &large).is_empty(),
+            "{:?}",
+            check_simulation(&s, &large)
+        );
+        s.duration = 10.0;
+        s.record_every = 0;
+        assert_eq!(check_simulation(&s, &small)[0].key, "record_every");
+        s.record_every = 1;
+        s.control_dt = 1e-9;
+        assert_eq!(check_simulation(&s, &large)[0].key, "duration");
+        s.control_dt = 1e-3;
+        s.plant_dt = 1e-9;
+        assert_eq!(check_simulation(&s, &large)[0].key, "plant_dt");
+        s.plant_dt = f64::NAN;
+        assert_eq!(check_simulation(&s, &small)[0].key, "plant_dt");
+    }
+
+    #[test]
+    fn array_table_lines() {
+        let t = "name = \"a\"\n[[link]]\nmass = 1\n[[link]] # second\nmass = -1\n";
+        assert_eq!(line_of_array_table(t, "link", 0), Some(2));
+        assert_eq!(line_of_array_table(t, "link", 1), Some(4));
+        assert_eq!(line_of_array_table(t, "link", 2), None);
     }
 
     #[test]

@@ -15,8 +15,10 @@
 //!   not name the offending flag/file the case expects, output on stdout with exit 2, a
 //!   pre-existing file changed or removed, a `--out` refused only after the suite ran.
 //!
-//! The counts are printed (and written to `target/tmp/hostile-summary.txt`); the test asserts
-//! all of them are zero. Cases are generated from lists of hostile values per flag kind, so
+//! The counts are printed (and written to `target/tmp/hostile-summary.txt`, or to
+//! `$BKS_HOSTILE_SUMMARY`); the test asserts all of them are zero. `BKS_HOSTILE_BIN` runs the
+//! same cases against another build (the baseline counts of the issue note came from the commit
+//! before this suite), `BKS_HOSTILE_FILTER` keeps only the cases whose label contains it. Cases are generated from lists of hostile values per flag kind, so
 //! adding a flag to a list adds its cases.
 
 use std::collections::BTreeMap;
@@ -55,6 +57,9 @@ struct Case {
     mention: Option<String>,
     /// Files that must be byte-identical (or still exist as directories) after the run.
     preserve: Vec<PathBuf>,
+    /// The input must be refused before any long computation starts (`validate --out`): a
+    /// timeout then means "refused late, or not at all" — a contract breach, not a hang.
+    refuse_early: bool,
     timeout: u64,
 }
 
@@ -67,6 +72,7 @@ impl Case {
             reads_hostile_file: false,
             mention: None,
             preserve: Vec::new(),
+            refuse_early: false,
             timeout: TIMEOUT_S,
         }
     }
@@ -107,7 +113,16 @@ fn null_allowed(path: &str, cmd: &str) -> bool {
                 || path == "disturbance_window_s"
         }
         "tune" => path == "variance_reduction",
-        "table1" => path.ends_with("paper_max_abs_error") || path == "curves",
+        "table1" => matches!(
+            path,
+            "rows.paper_max_abs_error"
+                | "rows.solver"
+                | "paper_table1.n6"
+                | "paper_table1.n40"
+                | "smallest.paper_params"
+                | "smallest.all_rows"
+                | "curves"
+        ),
         // The validation summary has its own documented nulls (missing components).
         "validate" => true,
         _ => false,
@@ -244,13 +259,22 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
         secs,
     };
     let Some(st) = status else {
+        if c.refuse_early {
+            return bad(
+                Class::Contract,
+                format!("not refused within {} s (the suite ran)", c.timeout),
+            );
+        }
         return bad(Class::Hang, format!("no exit after {} s", c.timeout));
     };
     // Files that must survive.
     for (p, old) in &before {
         let now = std::fs::read(p).ok();
         if &now != old {
-            return bad(Class::Contract, format!("{} was changed or removed", p.display()));
+            return bad(
+                Class::Contract,
+                format!("{} was changed or removed", p.display()),
+            );
         }
     }
     if let Some(sig) = st.signal() {
@@ -274,7 +298,10 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
         101 => bad(Class::Panic, first_err),
         0 => {
             if c.out == Out::Full {
-                return bad(Class::Contract, "exit 0 although stdout is /dev/full".into());
+                return bad(
+                    Class::Contract,
+                    "exit 0 although stdout is /dev/full".into(),
+                );
             }
             if c.out == Out::Closed {
                 return if stderr.is_empty() {
@@ -284,14 +311,20 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
                         secs,
                     }
                 } else {
-                    bad(Class::Contract, format!("closed stdout, stderr: {first_err}"))
+                    bad(
+                        Class::Contract,
+                        format!("closed stdout, stderr: {first_err}"),
+                    )
                 };
             }
             let cmd = c.args.first().map(String::as_str).unwrap_or("");
             if c.args.iter().any(|a| a == "--json") {
                 let lines = stdout_text.trim_end().lines().count();
                 let Ok(v) = serde_json::from_str::<serde_json::Value>(stdout_text.trim()) else {
-                    return bad(Class::Contract, "--json output is not one JSON value".into());
+                    return bad(
+                        Class::Contract,
+                        "--json output is not one JSON value".into(),
+                    );
                 };
                 if lines != 1 {
                     return bad(Class::Contract, format!("--json printed {lines} lines"));
@@ -320,14 +353,20 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
         2 => {
             let lines = stderr.lines().count();
             if lines != 1 || !stderr.starts_with("bks: ") {
-                return bad(Class::Contract, format!("exit 2 with {lines} stderr lines: {first_err}"));
+                return bad(
+                    Class::Contract,
+                    format!("exit 2 with {lines} stderr lines: {first_err}"),
+                );
             }
             if !stdout.is_empty() && c.out == Out::Pipe {
                 return bad(Class::Contract, "exit 2 but stdout not empty".into());
             }
             if let Some(m) = &c.mention {
                 if !stderr.contains(m.as_str()) {
-                    return bad(Class::Contract, format!("error does not name `{m}`: {first_err}"));
+                    return bad(
+                        Class::Contract,
+                        format!("error does not name `{m}`: {first_err}"),
+                    );
                 }
             }
             Outcome {
@@ -367,22 +406,61 @@ const BAD_FLOAT: &[&str] = &[
 /// Hostile `--function` expressions, each with a short label (the long ones are generated).
 fn bad_exprs() -> Vec<(String, String)> {
     let mut v: Vec<(String, String)> = [
-        "", "x", "ln(x)", "1/0", "1.0/0.0", "x/0.0", "sqrt(-1.0)", "sqrt(x-2.0)", "\"text\"",
-        "true", "x = 3", "y", "foo(x)", "exp(exp(exp(x)))*1e308", "1e308*1e308", "x^1e308",
-        "ln(0.0)", "(", ")", "x +", ",,", "x;x", "tan(pi/2)", "1/(x-0.5)", "exp(1000.0*x)",
-        "abs", "sin(x,x)", "math::ln(x)", "x % 0", "0/0", "str::from(x)",
+        "",
+        "x",
+        "ln(x)",
+        "1/0",
+        "1.0/0.0",
+        "x/0.0",
+        "sqrt(-1.0)",
+        "sqrt(x-2.0)",
+        "\"text\"",
+        "true",
+        "x = 3",
+        "y",
+        "foo(x)",
+        "exp(exp(exp(x)))*1e308",
+        "1e308*1e308",
+        "x^1e308",
+        "ln(0.0)",
+        "(",
+        ")",
+        "x +",
+        ",,",
+        "x;x",
+        "tan(pi/2)",
+        "1/(x-0.5)",
+        "exp(1000.0*x)",
+        "abs",
+        "sin(x,x)",
+        "math::ln(x)",
+        "x % 0",
+        "0/0",
+        "str::from(x)",
     ]
     .iter()
     .map(|s| (format!("expr `{s}`"), s.to_string()))
     .collect();
     v.push(("50000-char sum".into(), vec!["x"; 25_000].join("+")));
     v.push(("5000-char sum".into(), vec!["x"; 2_500].join("+")));
-    v.push(("nesting 10000".into(), "(".repeat(10_000) + "x" + &")".repeat(10_000)));
-    v.push(("nesting 1000".into(), "(".repeat(1000) + "x" + &")".repeat(1000)));
+    v.push((
+        "nesting 10000".into(),
+        "(".repeat(10_000) + "x" + &")".repeat(10_000),
+    ));
+    v.push((
+        "nesting 1000".into(),
+        "(".repeat(1000) + "x" + &")".repeat(1000),
+    ));
     v.push(("unary chain 20000".into(), "-".repeat(20_000) + "x"));
     v.push(("not chain 20000".into(), "!".repeat(20_000) + "x"));
-    v.push(("call nesting 3000".into(), "sin(".repeat(3000) + "x" + &")".repeat(3000)));
-    v.push(("long string literal".into(), format!("\"{}\"", "a".repeat(100_000))));
+    v.push((
+        "call nesting 3000".into(),
+        "sin(".repeat(3000) + "x" + &")".repeat(3000),
+    ));
+    v.push((
+        "long string literal".into(),
+        format!("\"{}\"", "a".repeat(100_000)),
+    ));
     v.push(("power tower".into(), vec!["x"; 2000].join("^")));
     v
 }
@@ -397,7 +475,8 @@ impl Fixtures {
     }
 
     fn build() -> Self {
-        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("hostile-{}", std::process::id()));
+        let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("hostile-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let w = |name: &str, text: &str| std::fs::write(dir.join(name), text).unwrap();
@@ -426,8 +505,6 @@ impl Fixtures {
         let f = std::fs::File::create(dir.join("sparse.csv")).unwrap();
         f.set_len(64 << 30).unwrap();
         drop(f);
-        std::fs::copy(dir.join("sparse.csv"), dir.join("x")).ok(); // (no-op on failure)
-        let _ = std::fs::remove_file(dir.join("x"));
         std::os::unix::fs::symlink("/dev/zero", dir.join("zero.csv")).unwrap();
         std::os::unix::fs::symlink("/dev/zero", dir.join("zero.toml")).unwrap();
         std::os::unix::fs::symlink("/dev/urandom", dir.join("urandom.toml")).unwrap();
@@ -464,19 +541,37 @@ impl Fixtures {
             ("sc_off_len", "initial_offset = [0.1, 0.2]\n"),
             ("sc_off_nan", "initial_offset = [nan, 0, 0, 0, 0, 0]\n"),
             ("sc_off_big", "initial_offset = [1e300, 0, 0, 0, 0, 0]\n"),
-            ("sc_vel_big", "initial_velocity_offset = [1e300, 0, 0, 0, 0, 0]\n"),
+            (
+                "sc_vel_big",
+                "initial_velocity_offset = [1e300, 0, 0, 0, 0, 0]\n",
+            ),
             ("sc_unknown", "bogus = 1\n"),
             ("sc_robot_bad", "robot = \"r2d2\"\n"),
             ("sc_type", "duration = \"long\"\n"),
             ("sc_limits", "[limits]\nq_max = -1.0\n"),
             ("sc_limits_nan", "[limits]\nq_max = nan\n"),
-            ("sc_noise_sigma", "[noise]\nvibration = true\nvibration_sigma = 1e300\n"),
-            ("sc_noise_neg", "[noise]\nmeasurement = true\nmeasurement_sigma = -1.0\n"),
-            ("sc_noise_band", "[noise]\nvibration = true\nvibration_band = [1e9, 1e10]\n"),
+            (
+                "sc_noise_sigma",
+                "[noise]\nvibration = true\nvibration_sigma = 1e300\n",
+            ),
+            (
+                "sc_noise_neg",
+                "[noise]\nmeasurement = true\nmeasurement_sigma = -1.0\n",
+            ),
+            (
+                "sc_noise_band",
+                "[noise]\nvibration = true\nvibration_band = [1e9, 1e10]\n",
+            ),
             ("sc_dist_case", "[disturbance]\ncase = 9\n"),
             ("sc_nominal", "[nominal]\nseed = 1\nspread = 5.0\n"),
-            ("sc_integ", "integrator = { kind = \"dormand_prince\", rtol = 0.0, atol = 0.0 }\n"),
-            ("sc_integ_tiny", "integrator = { kind = \"dormand_prince\", rtol = 1e-300, atol = 1e-300 }\n"),
+            (
+                "sc_integ",
+                "integrator = { kind = \"dormand_prince\", rtol = 0.0, atol = 0.0 }\n",
+            ),
+            (
+                "sc_integ_tiny",
+                "integrator = { kind = \"dormand_prince\", rtol = 1e-300, atol = 1e-300 }\n",
+            ),
         ];
         for (name, extra) in scen {
             // Later keys would be duplicates; put the hostile line first and drop the default one.
@@ -493,25 +588,89 @@ impl Fixtures {
             };
             w(&format!("{name}.toml"), &text);
         }
-        w("sc_deep.toml", &format!("{base}x = {}1{}\n", "[".repeat(100_000), "]".repeat(100_000)));
-        w("sc_deep_inline.toml", &format!("{base}x = {}1{}\n", "{a=".repeat(50_000), "}".repeat(50_000)));
-        w("sc_long_key.toml", &format!("{}{} = 1\n", base, "k".repeat(1_000_000)));
+        w(
+            "sc_deep.toml",
+            &format!(
+                "{base}x = {}1{}\n",
+                "[".repeat(100_000),
+                "]".repeat(100_000)
+            ),
+        );
+        w(
+            "sc_deep_inline.toml",
+            &format!(
+                "{base}x = {}1{}\n",
+                "{a=".repeat(50_000),
+                "}".repeat(50_000)
+            ),
+        );
+        w(
+            "sc_long_key.toml",
+            &format!("{}{} = 1\n", base, "k".repeat(1_000_000)),
+        );
         w("sc_bad_utf8.toml", "robot = \"\u{fffd}\"\nduration = 0.2\n");
         std::fs::write(dir.join("sc_binary.toml"), [0xffu8, 0xfe, 0x00, b'=', 0x80]).unwrap();
         // Robot model files.
         let link = "[[link]]\nd = 0.0\na = 1.0\nalpha = 0.0\nmass = 1.0\ncom = [-0.5, 0.0, 0.0]\n";
         w("rb_ok.toml", &format!("name = \"arm\"\n{link}{link}"));
-        w("rb_heavy.toml", &format!("name = \"arm\"\n{}{}", link.replace("mass = 1.0", "mass = 1e308"), link));
-        w("rb_neg_mass.toml", &format!("name = \"arm\"\n{}{}", link.replace("mass = 1.0", "mass = -1.0"), link));
-        w("rb_nan.toml", &format!("name = \"arm\"\n{}{}", link, link.replace("a = 1.0", "a = nan")));
-        w("rb_big_a.toml", &format!("name = \"arm\"\n{}{}", link, link.replace("a = 1.0", "a = 1e200")));
+        w(
+            "rb_heavy.toml",
+            &format!(
+                "name = \"arm\"\n{}{}",
+                link.replace("mass = 1.0", "mass = 1e308"),
+                link
+            ),
+        );
+        w(
+            "rb_neg_mass.toml",
+            &format!(
+                "name = \"arm\"\n{}{}",
+                link.replace("mass = 1.0", "mass = -1.0"),
+                link
+            ),
+        );
+        w(
+            "rb_nan.toml",
+            &format!(
+                "name = \"arm\"\n{}{}",
+                link,
+                link.replace("a = 1.0", "a = nan")
+            ),
+        );
+        w(
+            "rb_big_a.toml",
+            &format!(
+                "name = \"arm\"\n{}{}",
+                link,
+                link.replace("a = 1.0", "a = 1e200")
+            ),
+        );
         w("rb_nolinks.toml", "name = \"arm\"\n");
         w("rb_zero_links.toml", "name = \"arm\"\nlink = []\n");
-        w("rb_many.toml", &format!("name = \"arm\"\n{}", link.repeat(1000)));
-        w("rb_unknown.toml", &format!("name = \"arm\"\nbogus = 1\n{link}"));
-        w("rb_gravity.toml", &format!("name = \"arm\"\ngravity = [1e308, 1e308, 1e308]\n{link}{link}"));
+        w(
+            "rb_many.toml",
+            &format!("name = \"arm\"\n{}", link.repeat(1000)),
+        );
+        w(
+            "rb_unknown.toml",
+            &format!("name = \"arm\"\nbogus = 1\n{link}"),
+        );
+        w(
+            "rb_gravity.toml",
+            &format!("name = \"arm\"\ngravity = [1e308, 1e308, 1e308]\n{link}{link}"),
+        );
         w("rb_type.toml", &format!("name = 3\n{link}"));
-        w("rb_inertia.toml", &format!("name = \"arm\"\n{}{}", link.replace("mass = 1.0", "mass = 1.0\ninertia = [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0]"), link));
+        w(
+            "rb_inertia.toml",
+            &format!(
+                "name = \"arm\"\n{}{}",
+                link.replace(
+                    "mass = 1.0",
+                    "mass = 1.0\ninertia = [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0]"
+                ),
+                link
+            ),
+        );
         // validate --out targets.
         w("user_file.txt", "precious\n");
         std::fs::create_dir_all(dir.join("user_dir")).unwrap();
@@ -522,7 +681,16 @@ impl Fixtures {
 
 fn cases(fx: &Fixtures) -> Vec<Case> {
     let mut v: Vec<Case> = Vec::new();
-    let ops = ["bernstein", "bk", "ks", "q-bk", "alpha-bk", "lambda-bk", "bks", "stancu"];
+    let ops = [
+        "bernstein",
+        "bk",
+        "ks",
+        "q-bk",
+        "alpha-bk",
+        "lambda-bk",
+        "bks",
+        "stancu",
+    ];
     let needs = |op: &str| -> Vec<&'static str> {
         match op {
             "q-bk" => vec!["--q", "0.5"],
@@ -554,17 +722,48 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         v.push(
             Case::new(
                 format!("approx --grid {g}"),
-                &["approx", "--operator", "bk", "--n", "6", "--function", "x", "--grid", g],
+                &[
+                    "approx",
+                    "--operator",
+                    "bk",
+                    "--n",
+                    "6",
+                    "--function",
+                    "x",
+                    "--grid",
+                    g,
+                ],
             )
             .mention("--grid"),
         );
     }
     let long_x = vec!["0.5"; 20_000].join(",");
-    for x in ["", ",", "1,,2", "nan", "1e400", "-0.1", "1.1", "0.5,abc", "inf", long_x.as_str()] {
+    for x in [
+        "",
+        ",",
+        "1,,2",
+        "nan",
+        "1e400",
+        "-0.1",
+        "1.1",
+        "0.5,abc",
+        "inf",
+        long_x.as_str(),
+    ] {
         v.push(
             Case::new(
                 format!("approx --x `{}`", &x[..x.len().min(20)]),
-                &["approx", "--operator", "bk", "--n", "6", "--function", "x", "--x", x],
+                &[
+                    "approx",
+                    "--operator",
+                    "bk",
+                    "--n",
+                    "6",
+                    "--function",
+                    "x",
+                    "--x",
+                    x,
+                ],
             )
             .mention("--x"),
         );
@@ -597,17 +796,47 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         v.push(
             Case::new(
                 format!("approx stancu --schurer-p {sp}"),
-                &["approx", "--operator", "stancu", "--n", "6", "--schurer-p", sp, "--function", "x", "--x", "0.5"],
+                &[
+                    "approx",
+                    "--operator",
+                    "stancu",
+                    "--n",
+                    "6",
+                    "--schurer-p",
+                    sp,
+                    "--function",
+                    "x",
+                    "--x",
+                    "0.5",
+                ],
             )
             .mention("--schurer-p"),
         );
     }
     let many_l = vec!["0"; 20_000].join(",");
-    for l in ["", "1,2", "nan,0,0,0,0", "1e300,0,0,0,0", "-2,4,5.5,4,-2,0", many_l.as_str()] {
+    for l in [
+        "",
+        "1,2",
+        "nan,0,0,0,0",
+        "1e300,0,0,0,0",
+        "-2,4,5.5,4,-2,0",
+        many_l.as_str(),
+    ] {
         v.push(
             Case::new(
                 format!("approx bks --lambdas `{}`", &l[..l.len().min(16)]),
-                &["approx", "--operator", "bks", "--n", "6", &format!("--lambdas={l}"), "--function", "x", "--x", "0.5"],
+                &[
+                    "approx",
+                    "--operator",
+                    "bks",
+                    "--n",
+                    "6",
+                    &format!("--lambdas={l}"),
+                    "--function",
+                    "x",
+                    "--x",
+                    "0.5",
+                ],
             )
             .mention("--lambdas"),
         );
@@ -615,15 +844,37 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
     // --function hostile, in approx (JSON and text) and table1.
     for (label, e) in bad_exprs() {
         for json in [true, false] {
-            let mut a = vec!["approx", "--operator", "bks", "--n", "6", "--function", e.as_str(), "--x", "0,0.5,1"];
+            let mut a = vec![
+                "approx",
+                "--operator",
+                "bks",
+                "--n",
+                "6",
+                "--function",
+                e.as_str(),
+                "--x",
+                "0,0.5,1",
+            ];
             if json {
                 a.push("--json");
             }
             v.push(Case::new(format!("approx {label} json={json}"), &a).mention("--function"));
         }
         v.push(
-            Case::new(format!("table1 {label}"), &["table1", "--function", e.as_str(), "--n", "6", "--grid", "101", "--json"])
-                .mention("--function"),
+            Case::new(
+                format!("table1 {label}"),
+                &[
+                    "table1",
+                    "--function",
+                    e.as_str(),
+                    "--n",
+                    "6",
+                    "--grid",
+                    "101",
+                    "--json",
+                ],
+            )
+            .mention("--function"),
         );
     }
     // --samples files.
@@ -653,7 +904,17 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
     for (name, hostile) in samples {
         for json in [true, false] {
             let path = fx.p(name);
-            let mut a = vec!["approx", "--operator", "bk", "--n", "6", "--samples", path.as_str(), "--grid", "11"];
+            let mut a = vec![
+                "approx",
+                "--operator",
+                "bk",
+                "--n",
+                "6",
+                "--samples",
+                path.as_str(),
+                "--grid",
+                "11",
+            ];
             if json {
                 a.push("--json");
             }
@@ -665,11 +926,26 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         }
     }
     // tune.
-    for s in BAD_FLOAT.iter().chain(&["0.99999", "0.999999999", "1e-9", "1", "0.55"]) {
-        v.push(Case::new(format!("tune --s {s}"), &["tune", &format!("--s={s}"), "--json"]).mention("--s"));
+    for s in BAD_FLOAT
+        .iter()
+        .chain(&["0.99999", "0.999999999", "1e-9", "1", "0.55"])
+    {
+        v.push(
+            Case::new(
+                format!("tune --s {s}"),
+                &["tune", &format!("--s={s}"), "--json"],
+            )
+            .mention("--s"),
+        );
     }
     for l in BAD_FLOAT.iter().chain(&["1e-300", "1e300", "4"]) {
-        v.push(Case::new(format!("tune --lambda {l}"), &["tune", &format!("--lambda={l}"), "--json"]).mention("--lambda"));
+        v.push(
+            Case::new(
+                format!("tune --lambda {l}"),
+                &["tune", &format!("--lambda={l}"), "--json"],
+            )
+            .mention("--lambda"),
+        );
     }
     for dt in BAD_FLOAT.iter().chain(&["1e-12", "1e6"]) {
         for json in [true, false] {
@@ -685,15 +961,45 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
     v.push(Case::new("tune no args", &["tune"]).mention("--s"));
     v.push(Case::new("tune both", &["tune", "--s", "0.5", "--lambda", "1"]).mention("--s"));
     // table1.
-    for n in ["", "0", "1", "2.5", "nan", "1e300", "-6", "1000000", "100000", "6,,40"] {
-        v.push(Case::new(format!("table1 --n `{n}`"), &["table1", &format!("--n={n}"), "--grid", "11", "--json"]).mention("--n"));
+    for n in [
+        "", "0", "1", "2.5", "nan", "1e300", "-6", "1000000", "100000", "6,,40",
+    ] {
+        v.push(
+            Case::new(
+                format!("table1 --n `{n}`"),
+                &["table1", &format!("--n={n}"), "--grid", "11", "--json"],
+            )
+            .mention("--n"),
+        );
     }
     for g in BAD_UINT.iter().chain(&["1"]) {
-        v.push(Case::new(format!("table1 --grid {g}"), &["table1", "--n", "6", "--grid", g, "--json"]).mention("--grid"));
+        v.push(
+            Case::new(
+                format!("table1 --grid {g}"),
+                &["table1", "--n", "6", "--grid", g, "--json"],
+            )
+            .mention("--grid"),
+        );
     }
     for c in ["0", "2", "1000000", "18446744073709551615"] {
         let d = fx.p("curves_out");
-        v.push(Case::new(format!("table1 --curves-n-max {c}"), &["table1", "--n", "6", "--grid", "11", "--curves", d.as_str(), "--curves-n-max", c]).mention("--curves-n-max"));
+        v.push(
+            Case::new(
+                format!("table1 --curves-n-max {c}"),
+                &[
+                    "table1",
+                    "--n",
+                    "6",
+                    "--grid",
+                    "11",
+                    "--curves",
+                    d.as_str(),
+                    "--curves-n-max",
+                    c,
+                ],
+            )
+            .mention("--curves-n-max"),
+        );
     }
     for (flag, val) in [
         ("--bks-paper-like", "nope"),
@@ -702,11 +1008,38 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         ("--stancu-a", "nan"),
         ("--stancu-b", "-1"),
     ] {
-        v.push(Case::new(format!("table1 {flag} {val}"), &["table1", "--n", "6", "--grid", "11", &format!("{flag}={val}")]).mention(flag));
+        v.push(
+            Case::new(
+                format!("table1 {flag} {val}"),
+                &[
+                    "table1",
+                    "--n",
+                    "6",
+                    "--grid",
+                    "11",
+                    &format!("{flag}={val}"),
+                ],
+            )
+            .mention(flag),
+        );
     }
     {
         let f = fx.p("user_file.txt");
-        let mut c = Case::new("table1 --curves onto a file", &["table1", "--n", "6", "--grid", "11", "--curves", f.as_str(), "--curves-n-max", "3"]).mention("--curves");
+        let mut c = Case::new(
+            "table1 --curves onto a file",
+            &[
+                "table1",
+                "--n",
+                "6",
+                "--grid",
+                "11",
+                "--curves",
+                f.as_str(),
+                "--curves-n-max",
+                "3",
+            ],
+        )
+        .mention("--curves");
         c.preserve.push(fx.dir.join("user_file.txt"));
         v.push(c);
     }
@@ -744,7 +1077,16 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         }
     }
     v.push(Case::new("dynamics no args", &["dynamics"]).mention("--robot"));
-    v.push(Case::new("dynamics both", &["dynamics", "--robot", "planar2", "--q", "0,0", "--qd", "0,0", "--qdd", "0,0", "--tau", "0,0"]).mention("--qdd"));
+    v.push(
+        Case::new(
+            "dynamics both",
+            &[
+                "dynamics", "--robot", "planar2", "--q", "0,0", "--qd", "0,0", "--qdd", "0,0",
+                "--tau", "0,0",
+            ],
+        )
+        .mention("--qdd"),
+    );
     let robots: &[(&str, bool)] = &[
         ("rb_ok.toml", false),
         ("rb_heavy.toml", false),
@@ -772,11 +1114,22 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         for mode in ["--qdd", "--tau"] {
             for json in [true, false] {
                 let path = fx.p(name);
-                let mut a = vec!["dynamics", "--robot", path.as_str(), "--q", "0.1,0.2", "--qd", "1,1", mode, "1,1"];
+                let mut a = vec![
+                    "dynamics",
+                    "--robot",
+                    path.as_str(),
+                    "--q",
+                    "0.1,0.2",
+                    "--qd",
+                    "1,1",
+                    mode,
+                    "1,1",
+                ];
                 if json {
                     a.push("--json");
                 }
-                let mut c = Case::new(format!("dynamics --robot {name} {mode} json={json}"), &a).mention(name);
+                let mut c = Case::new(format!("dynamics --robot {name} {mode} json={json}"), &a)
+                    .mention(name);
                 if *hostile {
                     c = c.hostile_file();
                 }
@@ -786,18 +1139,59 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
     }
     // simulate.
     for d in BAD_FLOAT.iter().chain(&["1e5", "3600", "1e-9", "0.0001"]) {
-        v.push(Case::new(format!("simulate --duration {d}"), &["simulate", "--case", "2", "--controller", "raw", &format!("--duration={d}"), "--json"]).mention("--duration"));
+        v.push(
+            Case::new(
+                format!("simulate --duration {d}"),
+                &[
+                    "simulate",
+                    "--case",
+                    "2",
+                    "--controller",
+                    "raw",
+                    &format!("--duration={d}"),
+                    "--json",
+                ],
+            )
+            .mention("--duration"),
+        );
     }
     for case in ["0", "5", "-1", "abc", "255", "256"] {
-        v.push(Case::new(format!("simulate --case {case}"), &["simulate", &format!("--case={case}"), "--duration", "0.1"]).mention("--case"));
+        v.push(
+            Case::new(
+                format!("simulate --case {case}"),
+                &["simulate", &format!("--case={case}"), "--duration", "0.1"],
+            )
+            .mention("--case"),
+        );
     }
-    for ctl in ["pd", "raw", "bks-smooth", "bks-adaptive", "tdo-smc", "ndob", "oracle", "nope", ""] {
+    for ctl in [
+        "pd",
+        "raw",
+        "bks-smooth",
+        "bks-adaptive",
+        "tdo-smc",
+        "ndob",
+        "oracle",
+        "nope",
+        "",
+    ] {
         for json in [true, false] {
-            let mut a = vec!["simulate", "--case", "1", "--controller", ctl, "--duration", "0.2"];
+            let mut a = vec![
+                "simulate",
+                "--case",
+                "1",
+                "--controller",
+                ctl,
+                "--duration",
+                "0.2",
+            ];
             if json {
                 a.push("--json");
             }
-            v.push(Case::new(format!("simulate --controller `{ctl}` json={json}"), &a).mention("--controller"));
+            v.push(
+                Case::new(format!("simulate --controller `{ctl}` json={json}"), &a)
+                    .mention("--controller"),
+            );
         }
     }
     let mut scen_names: Vec<String> = std::fs::read_dir(&fx.dir)
@@ -807,16 +1201,36 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         .filter(|n| n.starts_with("sc_"))
         .collect();
     scen_names.sort();
-    scen_names.extend(["zero.toml", "urandom.toml", "fifo.toml", "sparse.toml", "adir.toml", "dangling.toml", "rb_ok.toml", "missing.toml"].map(String::from));
+    scen_names.extend(
+        [
+            "zero.toml",
+            "urandom.toml",
+            "fifo.toml",
+            "sparse.toml",
+            "adir.toml",
+            "dangling.toml",
+            "rb_ok.toml",
+            "missing.toml",
+        ]
+        .map(String::from),
+    );
     for name in &scen_names {
-        let hostile = ["zero.toml", "urandom.toml", "fifo.toml", "sparse.toml"].contains(&name.as_str());
+        let hostile =
+            ["zero.toml", "urandom.toml", "fifo.toml", "sparse.toml"].contains(&name.as_str());
         for json in [true, false] {
             let path = fx.p(name);
-            let mut a = vec!["simulate", "--scenario", path.as_str(), "--controller", "raw"];
+            let mut a = vec![
+                "simulate",
+                "--scenario",
+                path.as_str(),
+                "--controller",
+                "raw",
+            ];
             if json {
                 a.push("--json");
             }
-            let mut c = Case::new(format!("simulate --scenario {name} json={json}"), &a).mention(name);
+            let mut c =
+                Case::new(format!("simulate --scenario {name} json={json}"), &a).mention(name);
             if hostile {
                 c = c.hostile_file();
             }
@@ -825,21 +1239,99 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
     }
     // Commands without their required arguments name what is missing.
     v.push(Case::new("approx no args", &["approx"]).mention("--operator"));
-    v.push(Case::new("approx no source", &["approx", "--operator", "bk", "--n", "6", "--x", "0.5"]).mention("--function"));
-    v.push(Case::new("approx no points", &["approx", "--operator", "bk", "--n", "6", "--function", "x"]).mention("--x"));
+    v.push(
+        Case::new(
+            "approx no source",
+            &["approx", "--operator", "bk", "--n", "6", "--x", "0.5"],
+        )
+        .mention("--function"),
+    );
+    v.push(
+        Case::new(
+            "approx no points",
+            &["approx", "--operator", "bk", "--n", "6", "--function", "x"],
+        )
+        .mention("--x"),
+    );
     v.push(Case::new("moments no args", &["moments"]).mention("--operator"));
     v.push(Case::new("simulate no source", &["simulate"]).mention("--scenario"));
     v.push(Case::new("unknown command", &["frobnicate"]).mention("frobnicate"));
-    v.push(Case::new("approx unknown op", &["approx", "--operator", "zz", "--n", "6", "--function", "x", "--x", "0.5"]).mention("--operator"));
-    v.push(Case::new("approx foreign flag", &["approx", "--operator", "bk", "--n", "6", "--q", "0.5", "--function", "x", "--x", "0.5"]).mention("--q"));
+    v.push(
+        Case::new(
+            "approx unknown op",
+            &[
+                "approx",
+                "--operator",
+                "zz",
+                "--n",
+                "6",
+                "--function",
+                "x",
+                "--x",
+                "0.5",
+            ],
+        )
+        .mention("--operator"),
+    );
+    v.push(
+        Case::new(
+            "approx foreign flag",
+            &[
+                "approx",
+                "--operator",
+                "bk",
+                "--n",
+                "6",
+                "--q",
+                "0.5",
+                "--function",
+                "x",
+                "--x",
+                "0.5",
+            ],
+        )
+        .mention("--q"),
+    );
     // stdout failures, text and JSON, for every command.
     let good: Vec<(&str, Vec<&str>)> = vec![
-        ("approx", vec!["approx", "--operator", "bks", "--n", "6", "--function", "exp(x)", "--grid", "2001"]),
-        ("moments", vec!["moments", "--operator", "ks", "--n", "10", "--x", "0.2,0.7"]),
+        (
+            "approx",
+            vec![
+                "approx",
+                "--operator",
+                "bks",
+                "--n",
+                "6",
+                "--function",
+                "exp(x)",
+                "--grid",
+                "2001",
+            ],
+        ),
+        (
+            "moments",
+            vec!["moments", "--operator", "ks", "--n", "10", "--x", "0.2,0.7"],
+        ),
         ("tune", vec!["tune", "--s", "0.55"]),
         ("table1", vec!["table1", "--n", "6", "--grid", "101"]),
-        ("dynamics", vec!["dynamics", "--robot", "puma560", "--q", six, "--qd", six, "--qdd", six]),
-        ("simulate", vec!["simulate", "--case", "2", "--controller", "raw", "--duration", "0.2"]),
+        (
+            "dynamics",
+            vec![
+                "dynamics", "--robot", "puma560", "--q", six, "--qd", six, "--qdd", six,
+            ],
+        ),
+        (
+            "simulate",
+            vec![
+                "simulate",
+                "--case",
+                "2",
+                "--controller",
+                "raw",
+                "--duration",
+                "0.2",
+            ],
+        ),
     ];
     for (name, args) in &good {
         for json in [false, true] {
@@ -866,24 +1358,44 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
     // validate --out: never destroys, refuses before running the suite.
     {
         let f = fx.p("user_file.txt");
-        let mut c = Case::new("validate --out FILE", &["validate", "--quick", "--out", f.as_str()]).mention("--out");
+        let mut c = Case::new(
+            "validate --out FILE",
+            &["validate", "--quick", "--out", f.as_str()],
+        )
+        .mention("--out");
         c.preserve.push(fx.dir.join("user_file.txt"));
         c.timeout = 10; // must be refused before the suite runs
+        c.refuse_early = true;
         v.push(c);
         let d = fx.p("user_dir");
-        let mut c = Case::new("validate --out non-report dir", &["validate", "--quick", "--out", d.as_str()]).mention("--out");
+        let mut c = Case::new(
+            "validate --out non-report dir",
+            &["validate", "--quick", "--out", d.as_str()],
+        )
+        .mention("--out");
         c.preserve.push(fx.dir.join("user_dir/notes.txt"));
         c.timeout = 10;
+        c.refuse_early = true;
         v.push(c);
         for bad in ["", "/proc/version/x", "/dev/null", "/"] {
-            let mut c = Case::new(format!("validate --out `{bad}`"), &["validate", "--quick", "--out", bad]).mention("--out");
+            let mut c = Case::new(
+                format!("validate --out `{bad}`"),
+                &["validate", "--quick", "--out", bad],
+            )
+            .mention("--out");
             c.timeout = 10;
+            c.refuse_early = true;
             v.push(c);
         }
         for s in ["0", "18446744073709551615", "100000000", "abc"] {
             let d = fx.p("seeds_out");
-            let mut c = Case::new(format!("validate --seeds {s}"), &["validate", "--quick", "--seeds", s, "--out", d.as_str()]).mention("--seeds");
+            let mut c = Case::new(
+                format!("validate --seeds {s}"),
+                &["validate", "--quick", "--seeds", s, "--out", d.as_str()],
+            )
+            .mention("--seeds");
             c.timeout = 10;
+            c.refuse_early = true;
             v.push(c);
         }
     }
@@ -905,7 +1417,9 @@ fn hostile_inputs_never_panic_abort_hang_or_lie() {
         .collect();
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<(usize, Outcome)>> = Mutex::new(Vec::new());
-    let workers = std::thread::available_parallelism().map_or(2, |n| n.get()).clamp(1, 4);
+    let workers = std::thread::available_parallelism()
+        .map_or(2, |n| n.get())
+        .clamp(1, 4);
     let t0 = Instant::now();
     std::thread::scope(|s| {
         for _ in 0..workers {
@@ -930,7 +1444,10 @@ fn hostile_inputs_never_panic_abort_hang_or_lie() {
             slowest = (o.secs, all[*i].label.clone());
         }
         if o.class != Class::Clean {
-            report.push_str(&format!("{:?}: {} — {}\n", o.class, all[*i].label, o.detail));
+            report.push_str(&format!(
+                "{:?}: {} — {}\n",
+                o.class, all[*i].label, o.detail
+            ));
         }
     }
     let mut summary = format!(
@@ -950,16 +1467,27 @@ fn hostile_inputs_never_panic_abort_hang_or_lie() {
         Class::SilentNonFinite,
         Class::Contract,
     ] {
-        summary.push_str(&format!("  {:?}: {}\n", class, counts.get(&class).copied().unwrap_or(0)));
+        summary.push_str(&format!(
+            "  {:?}: {}\n",
+            class,
+            counts.get(&class).copied().unwrap_or(0)
+        ));
     }
     summary.push_str(&report);
     eprintln!("{summary}");
-    let _ = std::fs::write(
-        PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hostile-summary.txt"),
-        &summary,
-    );
+    let summary_path = std::env::var_os("BKS_HOSTILE_SUMMARY")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hostile-summary.txt"));
+    let _ = std::fs::write(summary_path, &summary);
     let _ = std::fs::remove_dir_all(&fx.dir);
-    let failures = results.iter().filter(|(_, o)| o.class != Class::Clean).count();
-    assert!(all.len() >= 300 || only.is_some(), "only {} cases", all.len());
+    let failures = results
+        .iter()
+        .filter(|(_, o)| o.class != Class::Clean)
+        .count();
+    assert!(
+        all.len() >= 300 || only.is_some(),
+        "only {} cases",
+        all.len()
+    );
     assert_eq!(failures, 0, "{summary}");
 }

@@ -25,7 +25,10 @@ fn summary_without_timings(dir: &Path) -> serde_json::Value {
     let mut v: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
     let o = v.as_object_mut().unwrap();
-    assert!(o.remove("timings").is_some(), "summary.json has a timings section");
+    assert!(
+        o.remove("timings").is_some(),
+        "summary.json has a timings section"
+    );
     v
 }
 
@@ -93,7 +96,10 @@ fn two_quick_runs_agree_apart_from_timings_and_replace_atomically() {
         .find(|c| c["id"] == "C8")
         .unwrap();
     assert!(
-        c8["rule"].as_str().unwrap().contains("deterministic cost model"),
+        c8["rule"]
+            .as_str()
+            .unwrap()
+            .contains("deterministic cost model"),
         "{c8}"
     );
     // Only the report is left: no staging, no moved-aside copy.
@@ -119,7 +125,11 @@ fn refuses_what_is_not_a_report_before_running_the_suite() {
     // A previous report (a marker listing its files) into which the user put a file.
     let rep = base.join("rep");
     std::fs::create_dir(&rep).unwrap();
-    std::fs::write(rep.join(".bks-report"), "bks validate report v1\nsummary.json\n").unwrap();
+    std::fs::write(
+        rep.join(".bks-report"),
+        "bks validate report v1\nsummary.json\n",
+    )
+    .unwrap();
     std::fs::write(rep.join("summary.json"), "{}").unwrap();
     std::fs::write(rep.join("mine.txt"), "precious").unwrap();
     for (target, needle) in [
@@ -143,9 +153,18 @@ fn refuses_what_is_not_a_report_before_running_the_suite() {
         assert!(secs < 2.0, "refused only after {secs:.1} s: {err}");
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "precious");
-    assert_eq!(std::fs::read_to_string(dir.join("thesis.tex")).unwrap(), "precious");
-    assert_eq!(std::fs::read_to_string(rep.join("mine.txt")).unwrap(), "precious");
-    assert_eq!(std::fs::read_to_string(rep.join("summary.json")).unwrap(), "{}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("thesis.tex")).unwrap(),
+        "precious"
+    );
+    assert_eq!(
+        std::fs::read_to_string(rep.join("mine.txt")).unwrap(),
+        "precious"
+    );
+    assert_eq!(
+        std::fs::read_to_string(rep.join("summary.json")).unwrap(),
+        "{}"
+    );
     let stray = std::fs::read_dir(&base)
         .unwrap()
         .flatten()

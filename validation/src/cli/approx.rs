@@ -39,7 +39,7 @@ pub struct OperatorArgs {
     #[arg(long)]
     pub operator: String,
     /// Degree n (m for stancu).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub n: usize,
     /// Stancu cell shift a (0 <= a <= b).
     #[arg(long, allow_hyphen_values = true)]
@@ -69,7 +69,7 @@ pub struct OperatorArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub node_gamma: Option<f64>,
     /// Schurer extension p (stancu).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub schurer_p: Option<usize>,
     /// Explicit opt-in: accept shape parameters outside their positivity ranges.
     #[arg(long)]
@@ -269,7 +269,7 @@ pub struct Args {
     #[command(flatten)]
     pub op: OperatorArgs,
     /// f as an expression in x (evalexpr syntax).
-    #[arg(long, conflicts_with = "samples")]
+    #[arg(long, conflicts_with = "samples", allow_hyphen_values = true)]
     pub function: Option<String>,
     /// f as a CSV file of t,f samples (piecewise-linear interpolant).
     #[arg(long)]
@@ -278,7 +278,7 @@ pub struct Args {
     #[arg(long, conflicts_with = "grid", allow_hyphen_values = true)]
     pub x: Option<String>,
     /// Evaluate on the uniform grid of M >= 2 points of [0, 1].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub grid: Option<usize>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
@@ -303,8 +303,12 @@ impl Expr {
     /// Parses `text` and checks that it evaluates to a number at x = 0.5.
     pub fn parse(text: &str) -> Result<Self> {
         crate::limits::check_expression("--function", text)?;
-        let tree = build_operator_tree::<DefaultNumericTypes>(text)
-            .map_err(|e| anyhow!("--function: cannot parse `{text}`: {}", one_line(&e.to_string())))?;
+        let tree = build_operator_tree::<DefaultNumericTypes>(text).map_err(|e| {
+            anyhow!(
+                "--function: cannot parse `{text}`: {}",
+                one_line(&e.to_string())
+            )
+        })?;
         let mut ctx = HashMapContext::<DefaultNumericTypes>::new();
         let unary: [Unary; 10] = [
             ("exp", f64::exp),
@@ -339,14 +343,12 @@ impl Expr {
             size,
             text: text.to_string(),
         };
-        let v = expr
-            .try_eval(0.5)
-            .map_err(|e| {
-                anyhow!(
-                    "--function: cannot evaluate `{text}` at x = 0.5: {}",
-                    one_line(&e)
-                )
-            })?;
+        let v = expr.try_eval(0.5).map_err(|e| {
+            anyhow!(
+                "--function: cannot evaluate `{text}` at x = 0.5: {}",
+                one_line(&e)
+            )
+        })?;
         if !v.is_finite() {
             bail!("--function: `{text}` is {v} at x = 0.5");
         }
@@ -406,8 +408,7 @@ fn one_line(s: &str) -> String {
 
 /// Reads a `--samples` CSV file with the bounds of [`crate::limits`] (size, file type, rows).
 pub fn read_samples(path: &std::path::Path) -> Result<Samples> {
-    let text =
-        crate::limits::read_text_file("--samples", path, crate::limits::MAX_CSV_BYTES)?;
+    let text = crate::limits::read_text_file("--samples", path, crate::limits::MAX_CSV_BYTES)?;
     samples_from_text(&text, &path.display().to_string())
 }
 
@@ -427,7 +428,8 @@ pub fn samples_from_text(text: &str, shown: &str) -> Result<Samples> {
             crate::limits::MAX_CSV_ROWS
         );
     }
-    Samples::from_csv_str(text).map_err(|e| anyhow!("--samples {shown}: {}", one_line(&e.to_string())))
+    Samples::from_csv_str(text)
+        .map_err(|e| anyhow!("--samples {shown}: {}", one_line(&e.to_string())))
 }
 
 fn format_row(cells: &[String]) -> String {
@@ -478,7 +480,13 @@ pub fn run(args: &Args) -> Result<()> {
     if let Source::F(e) = &source {
         e.check_budget()?;
     }
-    let prepared: Prepared = prepared.map_err(flag_error)?;
+    let in_file = |e: OpError| match &args.samples {
+        Some(p) if matches!(e, OpError::Samples { .. } | OpError::OutsideSamples { .. }) => {
+            anyhow!("--samples {}: {e}", p.display())
+        }
+        _ => flag_error(e),
+    };
+    let prepared: Prepared = prepared.map_err(in_file)?;
     let mut values = Vec::with_capacity(xs.len());
     for &x in &xs {
         values.push(prepared.eval(x).map_err(|e| anyhow!("--x: {e}"))?);
@@ -490,7 +498,7 @@ pub fn run(args: &Args) -> Result<()> {
             xs.iter()
                 .map(|&x| s.value(x))
                 .collect::<std::result::Result<_, _>>()
-                .map_err(flag_error)?,
+                .map_err(in_file)?,
         ),
     };
     if let Source::F(e) = &source {

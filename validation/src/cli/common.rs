@@ -41,6 +41,16 @@ pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
     Ok(out)
 }
 
+/// A user's number for an error message: plain for ordinary magnitudes, scientific otherwise
+/// (so `1e300` is not printed as 301 digits).
+pub fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// `text`, cut to at most `max` characters (with `…`) for quoting in a one-line error.
 pub fn shorten(text: &str, max: usize) -> String {
     if text.chars().count() <= max {
@@ -116,7 +126,7 @@ pub fn require_finite(value: &serde_json::Value, nullable: &[&str], input: &str)
         }
     }
     if let Some(key) = walk(value, "", "", nullable) {
-        bail!("{key} is not finite (NaN or infinite) for {input}; the input is outside the range where this quantity exists in floating point");
+        bail!("{key} is not finite (NaN or infinite) for {input}; allowed: inputs for which it is a finite number");
     }
     Ok(())
 }

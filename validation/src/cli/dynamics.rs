@@ -55,10 +55,12 @@ fn load_robot(name: &str) -> Result<Model> {
 /// Parses and validates a robot model file's text (`file` only names it in errors): syntax and
 /// unknown keys located by the TOML span, [`Model::new`]'s checks located at the offending
 /// `[[link]]` table (`FILE:LINE: key `link[i]`: …`).
-pub fn robot_from_text(text: &str, file: &std::path::Path) -> std::result::Result<Model, crate::ScenarioError> {
+pub fn robot_from_text(
+    text: &str,
+    file: &std::path::Path,
+) -> std::result::Result<Model, crate::ScenarioError> {
     let f: ModelFile = crate::scenario::parse_unchecked(text, file)?;
-    Model::new(&f.name, &f.link, f.gravity, f.friction)
-        .map_err(|e| model_error(text, file, "", &e))
+    Model::new(&f.name, &f.link, f.gravity, f.friction).map_err(|e| model_error(text, file, "", &e))
 }
 
 /// Locates a [`Model::new`] error in a TOML text whose links are `[[{prefix}link]]` tables.
@@ -81,7 +83,9 @@ pub fn model_error(
             crate::scenario::line_of_array_table(text, &format!("{prefix}link"), i),
         ),
         None => match e {
-            E::NonFinite { what: "gravity", .. } => (
+            E::NonFinite {
+                what: "gravity", ..
+            } => (
                 format!("{prefix}gravity"),
                 crate::scenario::line_of_key(text, &format!("{prefix}gravity")),
             ),
@@ -151,8 +155,7 @@ pub fn run(args: &Args) -> Result<()> {
     mass_matrix(&model, &mut data, &q, &mut m)
         .with_context(|| format!("--robot {robot}: mass matrix"))?;
     let mut g = vec![0.0; n];
-    gravity(&model, &mut data, &q, &mut g)
-        .with_context(|| format!("--robot {robot}: gravity"))?;
+    gravity(&model, &mut data, &q, &mut g).with_context(|| format!("--robot {robot}: gravity"))?;
     let rows: Vec<Vec<f64>> = m.chunks(n).map(<[f64]>::to_vec).collect();
     let mut obj = serde_json::Map::new();
     obj.insert("robot".into(), json!(name));

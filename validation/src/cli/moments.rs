@@ -57,7 +57,12 @@ pub fn run(args: &Args) -> Result<()> {
         &obj,
         // `null` marks a missing closed form (module docs); applied moments are always numbers.
         &["closed_form", "central_moment_2.closed_form"],
-        &format!("--operator {} --n {} --x {}", spec.name(), spec.n(), super::common::shorten(&args.x, 60)),
+        &format!(
+            "--operator {} --n {} --x {}",
+            spec.name(),
+            spec.n(),
+            super::common::shorten(&args.x, 60)
+        ),
     )?;
     if args.json {
         return print_json(&obj);
@@ -65,7 +70,11 @@ pub fn run(args: &Args) -> Result<()> {
     crate::outln!("{} n = {} {}", spec.name(), spec.n(), params_json(spec))?;
     crate::outln!(
         "{:>10} {:>3} {:>24} {:>24} {:>10}",
-        "x", "k", "applied", "closed form", "diff"
+        "x",
+        "k",
+        "applied",
+        "closed form",
+        "diff"
     )?;
     for (i, x) in xs.iter().enumerate() {
         for k in 0..ks.len() {

@@ -68,7 +68,8 @@ fn scenario(args: &Args) -> Result<Scenario> {
         (Some(path), _) => {
             let text = crate::scenario::read_toml_file(path)
                 .map_err(|e| anyhow::anyhow!("--scenario {e}"))?;
-            let s = scenario_from_text(&text, path).map_err(|e| anyhow::anyhow!("--scenario {e}"))?;
+            let s =
+                scenario_from_text(&text, path).map_err(|e| anyhow::anyhow!("--scenario {e}"))?;
             (s, Some(text))
         }
         (None, Some(case)) => (
@@ -86,13 +87,23 @@ fn scenario(args: &Args) -> Result<Scenario> {
     }
     if let Some(d) = args.duration {
         if !(d.is_finite() && d > 0.0) {
-            bail!("--duration {d}: allowed: a finite duration > 0 s");
+            bail!(
+                "--duration {}: allowed: a finite duration > 0 s",
+                super::common::num(d)
+            );
         }
         s.duration = d;
     }
-    if let Some(issue) = crate::scenario::check_simulation(&s, &lim).into_iter().next() {
+    if let Some(issue) = crate::scenario::check_simulation(&s, &lim)
+        .into_iter()
+        .next()
+    {
         if issue.key == "duration" && args.duration.is_some() {
-            bail!("--duration {}: {}", s.duration, issue.message);
+            bail!(
+                "--duration {}: {}",
+                super::common::num(s.duration),
+                issue.message
+            );
         }
         match (&args.scenario, &text) {
             (Some(path), Some(text)) => bail!(
@@ -114,7 +125,10 @@ fn scenario(args: &Args) -> Result<Scenario> {
 /// the resource bounds of [`crate::scenario::check_simulation`] (default limits), and the
 /// controller crate's own validation (`Scenario::build`) located at its key where it names one.
 /// This is the loader `bks simulate --scenario` uses (and the fuzz target calls).
-pub fn scenario_from_text(text: &str, file: &std::path::Path) -> std::result::Result<Scenario, crate::ScenarioError> {
+pub fn scenario_from_text(
+    text: &str,
+    file: &std::path::Path,
+) -> std::result::Result<Scenario, crate::ScenarioError> {
     let s: Scenario = crate::scenario::parse_unchecked(text, file)?;
     if let Some(f) = &s.robot_model {
         bks_controller::Model::new(&f.name, &f.link, f.gravity, f.friction)
@@ -125,9 +139,16 @@ pub fn scenario_from_text(text: &str, file: &std::path::Path) -> std::result::Re
 
 /// Validates a scenario completely without running it: bounds, then `Scenario::build` (which
 /// allocates the recording, so the bounds come first). Errors are located in `text`.
-pub fn check_scenario_text(text: &str, file: &std::path::Path, lim: &crate::limits::Limits) -> std::result::Result<Scenario, crate::ScenarioError> {
+pub fn check_scenario_text(
+    text: &str,
+    file: &std::path::Path,
+    lim: &crate::limits::Limits,
+) -> std::result::Result<Scenario, crate::ScenarioError> {
     let s = scenario_from_text(text, file)?;
-    if let Some(issue) = crate::scenario::check_simulation(&s, lim).into_iter().next() {
+    if let Some(issue) = crate::scenario::check_simulation(&s, lim)
+        .into_iter()
+        .next()
+    {
         return Err(crate::ScenarioError {
             file: file.to_path_buf(),
             line: crate::scenario::line_of_key(text, &issue.key),
@@ -135,7 +156,8 @@ pub fn check_scenario_text(text: &str, file: &std::path::Path, lim: &crate::limi
             message: issue.message,
         });
     }
-    s.build().map_err(|e| crate::scenario::locate_build_error(text, file, &e))?;
+    s.build()
+        .map_err(|e| crate::scenario::locate_build_error(text, file, &e))?;
     Ok(s)
 }
 
@@ -203,13 +225,16 @@ pub fn run(args: &Args) -> Result<()> {
         _ => String::new(),
     };
     if let Some(d) = args.duration {
-        source.push_str(&format!(" --duration {d}"));
+        source.push_str(&format!(" --duration {}", super::common::num(d)));
     }
     let mut sim = match (&args.scenario, sc.build()) {
         (_, Ok(sim)) => sim,
         (Some(path), Err(e)) if args.duration.is_none() => {
             let text = crate::scenario::read_toml_file(path).unwrap_or_default();
-            bail!("--scenario {}", crate::scenario::locate_build_error(&text, path, &e))
+            bail!(
+                "--scenario {}",
+                crate::scenario::locate_build_error(&text, path, &e)
+            )
         }
         (Some(_), Err(e)) => bail!("{source}: {e}"),
         (None, Err(e)) => bail!("{source}: {e}"),
@@ -223,13 +248,12 @@ pub fn run(args: &Args) -> Result<()> {
         sim.plant().disturbance().window()
     };
     let start = std::time::Instant::now();
-    sim.run(&mut ctl)
-        .map_err(|e| {
-            anyhow::anyhow!(
-                "{source} --controller {}: simulation failed: {e}",
-                ctl.name()
-            )
-        })?;
+    sim.run(&mut ctl).map_err(|e| {
+        anyhow::anyhow!(
+            "{source} --controller {}: simulation failed: {e}",
+            ctl.name()
+        )
+    })?;
     let wall = start.elapsed().as_secs_f64();
     let rec = sim.into_recording();
     let metrics = metrics_json(&rec, window, sc.duration)

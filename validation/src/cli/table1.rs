@@ -41,7 +41,7 @@ use std::sync::Mutex;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Test function f(x) on [0,1] (evalexpr expression in x); repeatable; replaces the defaults.
-    #[arg(long = "function")]
+    #[arg(long = "function", allow_hyphen_values = true)]
     pub functions: Vec<String>,
     /// Degrees, comma-separated (each >= 2).
     #[arg(long, default_value = "6,40")]
@@ -50,7 +50,7 @@ pub struct Args {
     #[arg(long)]
     pub optimize: bool,
     /// Uniform grid points on [0,1] for the max error (>= 2).
-    #[arg(long, default_value_t = 2001)]
+    #[arg(long, default_value_t = 2001, allow_negative_numbers = true)]
     pub grid: usize,
     /// Stancu cell shift a of alpha-BK, lambda-BK, BKS (0 <= a <= b).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
@@ -71,7 +71,7 @@ pub struct Args {
     #[arg(long)]
     pub curves: Option<PathBuf>,
     /// Largest n of the curves (>= 3).
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, allow_negative_numbers = true)]
     pub curves_n_max: usize,
     /// Raise the resource bounds (degrees, grid) to their large values (README "Limits").
     #[arg(long)]
@@ -140,7 +140,12 @@ pub fn config(args: &Args) -> Result<Table1Config> {
     if args.grid < 2 {
         bail!("--grid {}: allowed: an integer >= 2", args.grid);
     }
-    lim.at_most("--grid", args.grid, lim.points(), "grid points of the max error")?;
+    lim.at_most(
+        "--grid",
+        args.grid,
+        lim.points(),
+        "grid points of the max error",
+    )?;
     for (flag, v) in [("--stancu-a", args.stancu_a), ("--stancu-b", args.stancu_b)] {
         if !(v.is_finite() && v >= 0.0) {
             bail!("{flag}: {v}; allowed: a finite number >= 0");

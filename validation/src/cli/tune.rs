@@ -49,7 +49,7 @@ fn design(args: &Args) -> Result<Gains> {
     if !(args.dt >= lo && args.dt <= hi) {
         bail!(
             "--dt {}: allowed: a sampling period in [{lo:e}, {hi:e}] s (the gain 2*gamma/T^2 must stay finite)",
-            args.dt
+            super::common::num(args.dt)
         );
     }
     let g = match (args.s, args.lambda) {
@@ -71,29 +71,37 @@ pub fn run(args: &Args) -> Result<()> {
     let poles: Vec<[f64; 2]> = v.closed_form.iter().map(|z| [z.re, z.im]).collect();
     let moduli: Vec<f64> = v.closed_form.iter().map(|z| z.norm()).collect();
     let value = json!({
-            "s": g.s(),
-            "tracking_index": g.tracking_index(),
-            "dt": g.dt(),
-            "alpha": g.alpha(),
-            "beta": g.beta(),
-            "gamma": g.gamma(),
-            "gain": g.gain(),
-            "poles": poles,
-            "pole_moduli": moduli,
-            "spectral_radius": v.spectral_radius,
-            "stable": stable,
-            "dc_gain": dc_gain,
-            "jury_stable": v.jury_stable,
-            "max_pole_discrepancy": v.max_discrepancy,
-            "variance_reduction": vr.map(|r| json!({
-                "position": r.position,
-                "velocity": r.velocity,
-                "acceleration": r.acceleration,
-            })),
-        });
+        "s": g.s(),
+        "tracking_index": g.tracking_index(),
+        "dt": g.dt(),
+        "alpha": g.alpha(),
+        "beta": g.beta(),
+        "gamma": g.gamma(),
+        "gain": g.gain(),
+        "poles": poles,
+        "pole_moduli": moduli,
+        "spectral_radius": v.spectral_radius,
+        "stable": stable,
+        "dc_gain": dc_gain,
+        "jury_stable": v.jury_stable,
+        "max_pole_discrepancy": v.max_discrepancy,
+        "variance_reduction": vr.map(|r| json!({
+            "position": r.position,
+            "velocity": r.velocity,
+            "acceleration": r.acceleration,
+        })),
+    });
     let input = match (args.s, args.lambda) {
-        (Some(s), _) => format!("--s {s} --dt {}", args.dt),
-        (_, Some(l)) => format!("--lambda {l} --dt {}", args.dt),
+        (Some(s), _) => format!(
+            "--s {} --dt {}",
+            super::common::num(s),
+            super::common::num(args.dt)
+        ),
+        (_, Some(l)) => format!(
+            "--lambda {} --dt {}",
+            super::common::num(l),
+            super::common::num(args.dt)
+        ),
         _ => String::new(),
     };
     // SPEC §3: every s in (0, 1) gives a stable observer with G_θ(1) = 1. A computed result that
@@ -124,14 +132,19 @@ pub fn run(args: &Args) -> Result<()> {
     )?;
     crate::outln!(
         "  K = [alpha, beta/T, 2 gamma/T^2]  [{:.10}, {:.10}, {:.10}]",
-        k[0], k[1], k[2]
+        k[0],
+        k[1],
+        k[2]
     )?;
     for (z, m) in v.closed_form.iter().zip(&moduli) {
         crate::outln!("  pole  {:+.12} {:+.12}j   |z| = {:.12}", z.re, z.im, m)?;
     }
     crate::outln!(
         "  spectral radius {:.12}   stable {}   DC gain {:.15}   3-way pole agreement {:.1e}",
-        v.spectral_radius, stable, dc_gain, v.max_discrepancy
+        v.spectral_radius,
+        stable,
+        dc_gain,
+        v.max_discrepancy
     )?;
     if let Some(r) = vr {
         crate::outln!(

@@ -19,7 +19,7 @@ pub struct Args {
     #[arg(long)]
     pub quick: bool,
     /// Monte Carlo seeds for the robustness runs (default: 50, or 8 with --quick).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub seeds: Option<usize>,
     /// Raise the bound on --seeds to its large value (README "Limits").
     #[arg(long)]

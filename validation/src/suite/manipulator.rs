@@ -743,7 +743,9 @@ fn c8(sim: &dyn ClosedLoop, plan: &Plan, part: &mut Part) -> Result<()> {
                 // Candidate = without BKS: "better" (cheaper) means BKS costs more: C8 holds.
                 comps.push(Comparison::new(
                     &[("estimator", ctl)],
-                    &format!("estimator flops per control step (cost model, lower bound): raw vs {ctl}"),
+                    &format!(
+                        "estimator flops per control step (cost model, lower bound): raw vs {ctl}"
+                    ),
                     &[m[0][0]],
                     &[m[i][0]],
                     rule,

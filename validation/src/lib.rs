@@ -17,8 +17,10 @@
 
 pub mod cli;
 pub mod error;
+pub mod limits;
 pub mod metrics;
 pub mod montecarlo;
+pub mod outdir;
 pub mod report;
 pub mod scenario;
 pub mod stats;

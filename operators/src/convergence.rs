@@ -56,8 +56,10 @@ pub fn modulus_of_continuity(f: impl Fn(f64) -> f64, delta: f64, m: usize) -> Re
 /// `lipschitz` = L: for |s − t| ≤ δ take the nearest nodes s′, t′ of the `m`-point grid
 /// (spacing h, |s − s′|, |t − t′| ≤ h/2), so |s′ − t′| ≤ δ + h and
 /// |f(s) − f(t)| ≤ |f(s′) − f(t′)| + L h, i.e. ω(f; δ) ≤ ω_grid(δ + h) + L h, with ω_grid the
-/// maximum over node pairs at most δ + h apart (O(m·(δ+h)·m) work). Also ω(f; δ) ≤ L δ; the
-/// smaller of the two is returned. Errors: δ < 0 or not finite, L < 0 or not finite, m < 2.
+/// maximum over node pairs at most δ + h apart (O(m·(δ+h)·m) work). The computed nodes
+/// i/(m−1) are within ε of the exact ones, which adds 2Lε (included); the rounding of f's own
+/// values is not (it is the caller's f). Also ω(f; δ) ≤ L δ; the smaller of the two is
+/// returned. Errors: δ < 0 or not finite, L < 0 or not finite, m < 2.
 pub fn modulus_of_continuity_upper(
     f: impl Fn(f64) -> f64,
     delta: f64,
@@ -78,7 +80,7 @@ pub fn modulus_of_continuity_upper(
             om = om.max((v[j] - v[i]).abs());
         }
     }
-    Ok((om + lipschitz * h).min(lipschitz * delta))
+    Ok((om + lipschitz * (h + 2.0 * f64::EPSILON)).min(lipschitz * delta))
 }
 
 /// The Shisha–Mond *estimate* 2 ω̂(f; √μ2(x)) for a positive operator with L(e0) = 1

@@ -442,15 +442,18 @@ impl Plan {
                 message: one_line(er.message()),
             })
         })?;
-        base_scn.build().map_err(|er| {
-            ValidationError::Scenario(ScenarioError {
-                file: base_file.clone(),
-                line: None,
-                key: None,
-                message: er.to_string(),
-            })
-        })?;
-        let dof = base_scn.build().map(|sim| sim.plant().dof()).unwrap_or(0);
+        let dof = base_scn
+            .build()
+            .map_err(|er| {
+                ValidationError::Scenario(ScenarioError {
+                    file: base_file.clone(),
+                    line: None,
+                    key: None,
+                    message: er.to_string(),
+                })
+            })?
+            .plant()
+            .dof();
         let decisive_joint = match &s.decisive_joint {
             None => JointSel::Max,
             Some(toml::Value::String(m)) if m == "max" => JointSel::Max,

@@ -262,3 +262,22 @@ fn smallest_tracking_index_is_the_edge_of_s_below_one() {
     let g = Gains::from_tracking_index(MIN_TRACKING_INDEX, 1e-3).unwrap();
     assert!(g.s() < 1.0 && g.one_minus_s() > 0.0);
 }
+
+/// The two independent references agree: the mpmath values of `tests/ref/` (60 digits, Newton
+/// with a certified sign change) and the exact big-integer bisection of `tests/common` (115
+/// bits), for every reference λ in [1e-12, 1e12]. The mpmath s is carried as hi + lo; its hi
+/// part alone is the correctly rounded s, so its error against the exact root is ≤ ε/2 (plus
+/// the oracle's 2^-72 bracket at s ≥ 1e-13).
+#[test]
+fn mpmath_references_agree_with_the_big_integer_oracle() {
+    let mut n = 0;
+    for r in ref_rows()
+        .iter()
+        .filter(|r| (1e-12..=1e12).contains(&r.lambda))
+    {
+        let e = relative_error_of_s(r.lambda, r.s.0);
+        assert!(e <= 0.5 * f64::EPSILON + 1e-21, "λ = {:e}: {e:e}", r.lambda);
+        n += 1;
+    }
+    assert!(n > 600, "{n}");
+}

@@ -9,7 +9,7 @@ set -eu
 cd "$(dirname "$0")/.."
 SECS=${1:-600}
 mkdir -p fuzz/logs
-for t in ${TARGETS:-parse_list expression samples_csv scenario_toml robot_toml}; do
+for t in ${TARGETS:-expression scenario_toml robot_toml samples_csv parse_list}; do
     mkdir -p "fuzz/corpus/$t"
     echo "$(date -u +%FT%TZ) start $t ${SECS}s" >> fuzz/logs/summary.txt
     if RUSTC_BOOTSTRAP=1 nice -n 19 cargo fuzz run --sanitizer none "$t" "fuzz/corpus/$t" "fuzz/seeds/$t" -- \

@@ -178,7 +178,14 @@ struct Outcome {
 }
 
 fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
-    let script = format!("ulimit -v {MEM_KIB} && ulimit -t {CPU_S} && exec \"$0\" \"$@\"");
+    // A closed stdout: the read end of the child's pipe is dropped right after the spawn and
+    // the child waits 0.2 s before it starts, so its first write meets a pipe without reader.
+    let delay = if c.out == Out::Closed {
+        "sleep 0.2 && "
+    } else {
+        ""
+    };
+    let script = format!("ulimit -v {MEM_KIB} && ulimit -t {CPU_S} && {delay}exec \"$0\" \"$@\"");
     let mut cmd = Command::new("sh");
     cmd.arg("-c")
         .arg(script)
@@ -197,9 +204,7 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
             cmd.stdout(Stdio::piped());
         }
         Out::Closed => {
-            let (reader, writer) = std::io::pipe().expect("pipe");
-            drop(reader);
-            cmd.stdout(writer);
+            cmd.stdout(Stdio::piped());
         }
         Out::Full => {
             let f = std::fs::OpenOptions::new()
@@ -211,7 +216,9 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
     }
     let t0 = Instant::now();
     let mut child = cmd.spawn().expect("spawn sh");
-    drop(cmd); // closes our copy of the pipe's write end
+    if c.out == Out::Closed {
+        drop(child.stdout.take());
+    }
     let mut so = child.stdout.take();
     let mut se = child.stderr.take().expect("stderr");
     let so_t = std::thread::spawn(move || {

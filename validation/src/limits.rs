@@ -18,11 +18,12 @@ use std::path::Path;
 /// Operator degree n (`--n`): the default bound.
 ///
 /// Preparing an operator of degree n costs O(n²) (the coefficient transform) and evaluating it
-/// O(n) per point; at n = 10 000 `bks approx --operator bks --grid 2001` takes about a second on
-/// the reference machine (README "Limits"), at 100 000 more than 20 s.
+/// O(n) per point: `bks approx --operator bks --function 'exp(x)' --grid 2001` took 0.21 s at
+/// n = 1 000 and 8.1 s at n = 10 000 (dev-profile binary, 2-core machine at load ≈ 10, 2026-12-17);
+/// at n = 100 000 the previous code did not finish within 20 s.
 pub const MAX_DEGREE: usize = 10_000;
-/// Operator degree with `--allow-large` (≈ 1 min per prepared function; 8 MB of coefficients).
-pub const MAX_DEGREE_LARGE: usize = 1_000_000;
+/// Operator degree with `--allow-large` (O(n²): about 100 × the n = 10 000 time, minutes).
+pub const MAX_DEGREE_LARGE: usize = 100_000;
 /// Evaluation points (`--grid`, the length of `--x`): 8 bytes each per output column.
 pub const MAX_POINTS: usize = 1_000_000;
 /// Evaluation points with `--allow-large` (≈ 0.5 GB of output columns).
@@ -31,14 +32,14 @@ pub const MAX_POINTS_LARGE: usize = 20_000_000;
 /// `--optimize` an LP whose size grows with n).
 pub const MAX_TABLE1_DEGREE: usize = 2_000;
 /// `table1` degrees with `--allow-large`.
-pub const MAX_TABLE1_DEGREE_LARGE: usize = 100_000;
+pub const MAX_TABLE1_DEGREE_LARGE: usize = 20_000;
 /// Items of one comma-separated list (`--x`, `--lambdas`, `--q`, …). The kernel caps one
 /// argument at 128 KiB, so this bound is only reached through a file or a script.
 pub const MAX_LIST_ITEMS: usize = 1_000_000;
 /// Monte Carlo seeds of `bks validate --seeds` (each seed costs ≈ 0.1 s of simulation).
 pub const MAX_SEEDS: usize = 1_000;
 /// Seeds with `--allow-large`.
-pub const MAX_SEEDS_LARGE: usize = 100_000;
+pub const MAX_SEEDS_LARGE: usize = 10_000;
 /// Control steps of one simulation, duration / control_dt (10 s at 1 kHz is 10 000 steps and
 /// takes ≈ 0.1 s; 1 000 000 steps ≈ 10 s).
 pub const MAX_CONTROL_STEPS: usize = 1_000_000;
@@ -70,8 +71,7 @@ pub const MAX_EXPR_DEPTH: usize = 64;
 /// Work budget of one command's `--function` evaluations, in expression-tree node evaluations
 /// (evaluations × nodes). A count, not a timer, so the same input always gets the same answer.
 /// evalexpr manages about 10⁶ node evaluations per second on the loaded reference machine
-/// (a 100-term sum at n = 200: 1.26 s), a few times more when idle, so the budget caps a command
-/// at well under a minute; `sin(10.0*x)` at n = 10 000 needs about 2·10⁶.
+/// (a 100-term sum at n = 200: 1.26 s), so the budget caps a command at about a minute there.
 pub const MAX_EXPR_WORK: u64 = 50_000_000;
 /// Sampling period of `bks tune --dt`, s: the gains are [α, β/T, 2γ/T²], so T must keep T⁻²
 /// finite and well away from overflow (T ≥ 1e-9 s → 2γ/T² ≤ 2e18) and be a sampling period, not

@@ -56,6 +56,7 @@
 // Index loops mirror the equations (q̈_i, M_ij, …) in the numerical kernels.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analysis;
 pub mod computed_torque;
 pub mod control;
 pub mod controller;
@@ -72,7 +73,10 @@ pub mod sim;
 pub mod trajectory;
 
 pub use computed_torque::{ComputedTorquePd, OracleComputedTorque};
-pub use control::{build_controller, AnyController, ControlError, CONTROLLER_NAMES};
+pub use control::{
+    build_controller, build_controller_with, AnyController, ControlError, LoopKind,
+    CONTROLLER_NAMES,
+};
 pub use controller::{ControlInput, Controller, Truth};
 pub use error::Error;
 pub use robot::{Data, Friction, LinkParams, Model, MAX_DOF};

@@ -19,6 +19,11 @@ pub struct NominalSpec {
     /// friction).
     #[serde(default = "spread")]
     pub spread: f64,
+    /// Also perturb the motor armature G²J_m by a factor in [1 − spread, 1 + spread] per joint
+    /// (default false: the armature is exact, as before). Drawn after all mass and inertia
+    /// factors, so the link factors of a seed do not change when this is switched on.
+    #[serde(default)]
+    pub armature: bool,
 }
 
 fn seed() -> u64 {
@@ -33,6 +38,7 @@ impl Default for NominalSpec {
         NominalSpec {
             seed: 1,
             spread: 0.2,
+            armature: false,
         }
     }
 }
@@ -62,9 +68,13 @@ pub fn nominal_model(truth: &Model, spec: &NominalSpec) -> Result<Model, Error> 
             inf[i] = rng.random_range(lo..=hi);
         }
     }
-    Ok(truth
-        .with_scaled_inertials(&mf, &inf)?
-        .with_friction(Friction::OFF))
+    let mut m = truth.with_scaled_inertials(&mf, &inf)?;
+    if spec.armature && spec.spread > 0.0 {
+        let (lo, hi) = (1.0 - spec.spread, 1.0 + spec.spread);
+        let af: Vec<f64> = (0..n).map(|_| rng.random_range(lo..=hi)).collect();
+        m = m.with_scaled_armature(&af)?;
+    }
+    Ok(m.with_friction(Friction::OFF))
 }
 
 #[cfg(test)]
@@ -92,6 +102,7 @@ mod tests {
             &NominalSpec {
                 seed: 2,
                 spread: 0.2,
+                armature: false,
             },
         )
         .unwrap();
@@ -100,7 +111,8 @@ mod tests {
             &t,
             &NominalSpec {
                 seed: 2,
-                spread: 1.0
+                spread: 1.0,
+                armature: false,
             }
         )
         .is_err());

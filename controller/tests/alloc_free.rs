@@ -81,6 +81,7 @@ fn zero_allocations_per_step_and_per_kernel_call() {
             friction: Friction {
                 viscous: true,
                 coulomb: false,
+                smoothing: None,
             },
             disturbance: DisturbanceSpec {
                 window: Some([0.1, 0.5]),

@@ -40,6 +40,7 @@ impl Controller for Constant {
 const SMOOTH: Friction = Friction {
     viscous: true,
     coulomb: false,
+    smoothing: None,
 };
 
 fn scenario(duration: f64, case: u8) -> Scenario {
@@ -210,6 +211,7 @@ fn disturbance_vanishes_for_an_exact_frictionless_model() {
         nominal: NominalSpec {
             seed: 1,
             spread: 0.0,
+            armature: false,
         },
         ..Scenario::default()
     };
@@ -376,4 +378,91 @@ fn scenario_toml_parses_and_rejects_unknown_keys() {
     };
     assert!(matches!(bad.build(), Err(Error::InvalidParameter { .. })));
     let _ = puma560();
+}
+
+#[test]
+fn smoothed_coulomb_is_continuous_and_matches_sign_away_from_zero() {
+    // tanh(q̇/v_s) → sign(q̇): at |q̇| = 10 v_s the two laws differ by |G|Tc(1 − tanh 10) < 1e-8 N·m;
+    // at q̇ = 0 the smoothed law is 0 and at q̇ = ±v_s/1000 within 1e-3 of 0 relative (continuity),
+    // whereas the sign law jumps to Tc±. Bad v_s values are rejected naming the key.
+    use bks_controller::dynamics::friction;
+    use bks_controller::robot::presets::puma560;
+    let vs = 0.01;
+    let sign = puma560();
+    let smooth = sign.with_friction(Friction {
+        smoothing: Some(vs),
+        ..Friction::ON
+    });
+    let n = sign.dof();
+    let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+    for v in [-1.0, -10.0 * vs, 10.0 * vs, 0.5] {
+        friction(&sign, &vec![v; n], &mut a).unwrap();
+        friction(&smooth, &vec![v; n], &mut b).unwrap();
+        for j in 0..n {
+            assert!(
+                (a[j] - b[j]).abs() < 1e-8 * a[j].abs().max(1.0),
+                "v {v} j {j}"
+            );
+        }
+    }
+    for v in [vs / 1000.0, -vs / 1000.0] {
+        friction(&sign, &vec![v; n], &mut a).unwrap();
+        friction(&smooth, &vec![v; n], &mut b).unwrap();
+        for j in 0..n {
+            // viscous part identical; Coulomb part scaled by tanh(1e-3) ≈ 1e-3
+            let visc_only = {
+                let m = sign.with_friction(Friction {
+                    coulomb: false,
+                    ..Friction::ON
+                });
+                let mut c = vec![0.0; n];
+                friction(&m, &vec![v; n], &mut c).unwrap();
+                c[j]
+            };
+            let (cs, cb) = (a[j] - visc_only, b[j] - visc_only);
+            assert!(
+                (cb - cs * (1e-3f64).tanh()).abs() < 1e-12,
+                "v {v} j {j}: {cb} vs {cs}"
+            );
+        }
+    }
+    for bad in [0.0, -1.0, f64::NAN] {
+        let sc = Scenario {
+            friction: Friction {
+                smoothing: Some(bad),
+                ..Friction::ON
+            },
+            ..Scenario::default()
+        };
+        let e = sc.build().unwrap_err().to_string();
+        assert!(e.contains("friction.smoothing"), "{e}");
+    }
+    // TOML key.
+    let sc =
+        Scenario::from_toml_str("friction = { viscous = true, coulomb = true, smoothing = 0.02 }")
+            .unwrap();
+    assert_eq!(sc.friction.smoothing, Some(0.02));
+}
+
+#[test]
+fn nominal_armature_option_perturbs_g2jm_and_keeps_the_link_factors() {
+    use bks_controller::nominal::nominal_model;
+    use bks_controller::robot::presets::puma560;
+    let t = puma560();
+    let plain = nominal_model(&t, &NominalSpec::default()).unwrap();
+    let arm = nominal_model(
+        &t,
+        &NominalSpec {
+            armature: true,
+            ..NominalSpec::default()
+        },
+    )
+    .unwrap();
+    for ((lt, lp), la) in t.links().iter().zip(plain.links()).zip(arm.links()) {
+        assert_eq!(lp.mass, la.mass);
+        assert_eq!(lp.inertia, la.inertia);
+        assert_eq!(lp.jm, lt.jm);
+        let f = la.jm / lt.jm;
+        assert!((0.8..=1.2).contains(&f) && f != 1.0, "{f}");
+    }
 }

@@ -24,8 +24,20 @@ pub enum ControlError {
         allowed: &'static str,
     },
     /// `--controller NAME` is not one of [`crate::control::CONTROLLER_NAMES`].
-    #[error("unknown controller `{name}`; allowed: pd, raw, bks-smooth, bks-adaptive, tdo-smc, ndob, oracle")]
+    #[error("unknown controller `{name}`; allowed: pd, raw, bks-smooth, bks-adaptive, tdo-smc, ndob, oracle, bks-predict, bks-composite, boxcar, lsq-predict")]
     UnknownController {
+        /// The name given.
+        name: String,
+    },
+    /// `--loop NAME` is not `paper` or `direct`.
+    #[error("unknown loop `{name}`; allowed: paper, direct")]
+    UnknownLoop {
+        /// The name given.
+        name: String,
+    },
+    /// The linear analysis has no model for this controller.
+    #[error("controller `{name}` has no linear model; allowed: pd, raw, bks-smooth, bks-adaptive, oracle, bks-predict, bks-composite, boxcar, lsq-predict")]
+    NoLinearModel {
         /// The name given.
         name: String,
     },

@@ -12,10 +12,17 @@ pub mod build;
 pub mod error;
 pub mod ndob;
 pub mod paper;
+pub mod settings;
 pub mod tdo_smc;
 
-pub use build::{build_controller, paper_config, run_named, AnyController, CONTROLLER_NAMES};
+pub use build::{
+    build_controller, build_controller_with, paper_config, paper_config_with, run_named,
+    AnyController, CONTROLLER_NAMES,
+};
 pub use error::ControlError;
 pub use ndob::{Ndob, NdobConfig};
 pub use paper::{DhatSource, PaperConfig, PaperController, PaperGains};
+pub use settings::{
+    ControlSettings, ControllerSettings, EstimatorSettings, LoopKind, ObserverSettings,
+};
 pub use tdo_smc::{TdoSmc, TdoSmcConfig};

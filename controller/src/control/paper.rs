@@ -7,7 +7,8 @@
 //! 2. Error observer (27) ([`ErrorObserver`]) on e(k) = q_m(k) − q_d(k) with the model
 //!    acceleration a(k−1) = u(k−1) + D̂(k−1) − q̈_d(k−1) → ê (rad), ρ (rad/s).
 //! 3. s₁ = (ω̂ − q̇_d) + μ_d(θ̂ − q_d), (30) from the α-β-γ estimates (see below).
-//! 4. D̂(k) from the estimator (`none`, `raw`, `bks-smooth`, `bks-adaptive`), or — `oracle`
+//! 4. D̂(k) from the estimator (`none`, `raw`, `bks-smooth`, `bks-adaptive`, `bks-predict`,
+//!    `bks-composite`, `boxcar`, `lsq-predict`), or — `oracle`
 //!    only — the true D from the simulator's ground truth (see below).
 //! 5. (26): u = q̈_d − K_d ρ − K_p ê − D̂ (rad/s²).
 //! 6. Computed torque on the nominal model: τ = M0(θ̂)u + C0(θ̂, ω̂)ω̂ + G0(θ̂) (RNEA, N·m), so
@@ -15,6 +16,12 @@
 //!
 //! With D̂ = D the error obeys ë = −K_d ρ − K_p ê, with (27) in known-input form the poles are
 //! those of s² + K_d s + K_p and s² + L_d s + L_p (see [`crate::observer::output_feedback`]).
+//!
+//! # Loops (SPEC §4 "Loops", [`LoopKind`])
+//! * `paper` (default): steps 1–6 as above; the DC gain from the estimator error D − D̂ to the
+//!   tracking error is (1/L_p)(1 + (K_d L_d + L_p)/K_p) ≈ 1.586 s² with Table 2.
+//! * `direct`: the same law with ê = θ̂ − q_d and ρ = ω̂ − q̇_d from the α-β-γ states; the
+//!   observer (27) is not run. DC gain 1/K_p ≈ 0.071 s² (both in [`crate::analysis`]).
 //!
 //! # Gains (28) and Table 2
 //! (28) prints K_p = μ_d K_d, K_d = (k_d + γ)I, L_p = μ_d l_d I, L_d = (l_d + μ_d)I; Table 2
@@ -40,9 +47,10 @@
 //! estimates of e, ė converge within a few periods.
 
 use crate::control::error::{check_positive, ControlError};
+use crate::control::settings::LoopKind;
 use crate::controller::{ControlInput, Controller};
 use crate::dynamics::rnea;
-use crate::estimator::{DisturbanceEstimator, Estimator, EstimatorInput, EstimatorSpec};
+use crate::estimator::{DisturbanceEstimator, Estimator, EstimatorInput, EstimatorSpec, FirConfig};
 use crate::observer::{AbgBank, ErrorObserver, ObserverGains, ObserverInput};
 use crate::robot::{Data, Model, MAX_DOF};
 use crate::sim::plant::PlantWorkspace;
@@ -160,6 +168,8 @@ pub struct PaperConfig {
     pub s: f64,
     /// The D̂ source.
     pub dhat: DhatSource,
+    /// The loop (SPEC §4 "Loops"; default [`LoopKind::Paper`]).
+    pub loop_kind: LoopKind,
 }
 
 impl PaperConfig {
@@ -175,6 +185,7 @@ impl PaperConfig {
             observer_input: ObserverInput::KnownInput,
             s: 0.55,
             dhat,
+            loop_kind: LoopKind::Paper,
         })
     }
 }
@@ -200,6 +211,7 @@ pub struct PaperController {
     abg: AbgBank,
     obs: ErrorObserver,
     source: Source,
+    loop_kind: LoopKind,
     data: Data,
     started: bool,
     started_oracle: bool,
@@ -244,12 +256,18 @@ impl PaperController {
                 })),
             ),
             DhatSource::Estimator(spec) => {
-                let e = Estimator::new(spec, n, dt)?;
+                let spec = match spec {
+                    // The predictors compensate the lag of this controller's α-β-γ residual.
+                    EstimatorSpec::Fir(c) => EstimatorSpec::Fir(FirConfig {
+                        s: cfg.s,
+                        ..c.clone()
+                    }),
+                    other => other.clone(),
+                };
+                let e = Estimator::new(&spec, n, dt)?;
                 let name = match spec {
                     EstimatorSpec::None => "pd",
-                    EstimatorSpec::Raw => "raw",
-                    EstimatorSpec::BksSmooth(_) => "bks-smooth",
-                    EstimatorSpec::BksAdaptive(_) => "bks-adaptive",
+                    ref other => other.name(),
                 };
                 (name, Source::Est(e))
             }
@@ -261,6 +279,7 @@ impl PaperController {
             abg,
             obs,
             source,
+            loop_kind: cfg.loop_kind,
             data: Data::new(nominal),
             started: false,
             started_oracle: false,
@@ -287,6 +306,10 @@ impl PaperController {
     /// The last s₁ = ρ + μ_d ê (rad/s).
     pub fn sliding_variable(&self) -> &[f64] {
         &self.s1[..self.n]
+    }
+    /// The loop this controller runs in.
+    pub fn loop_kind(&self) -> LoopKind {
+        self.loop_kind
     }
     /// The estimator, if D̂ is not the oracle.
     pub fn estimator(&self) -> Option<&Estimator> {
@@ -324,9 +347,12 @@ impl PaperController {
         for j in 0..n {
             e[j] = qm[j] - q_d[j];
         }
+        let paper = self.loop_kind == LoopKind::Paper;
         if self.started {
             self.abg.step(qm, &self.u_prev);
-            self.obs.step(&e, &self.a_prev);
+            if paper {
+                self.obs.step(&e, &self.a_prev);
+            }
         } else {
             self.abg.start(qm, qd_d);
             self.obs.reset(&e, &[0.0; MAX_DOF]);
@@ -336,7 +362,12 @@ impl PaperController {
         self.abg.states_into(&mut qh, &mut vh, &mut self.raw);
         let g = &self.gains;
         for j in 0..n {
-            let (eh, rho) = (self.obs.e_hat(j), self.obs.rho(j));
+            let (eh, rho) = if paper {
+                (self.obs.e_hat(j), self.obs.rho(j))
+            } else {
+                // Loop `direct`: ê, ė̂ from the α-β-γ position/velocity states.
+                (qh[j] - q_d[j], vh[j] - qd_d[j])
+            };
             self.s1[j] = (vh[j] - qd_d[j]) + g.mu_d * (qh[j] - q_d[j]);
             v[j] = qdd_d[j] - g.kd[j] * rho - g.kp[j] * eh;
         }

@@ -175,7 +175,8 @@ fn rnea_core_n<const TRIG: bool, const N: usize>(
 }
 
 /// Friction torque F(q̇) of the plant (1), SPEC §4 convention: F_i = B_i G_i² q̇_i + |G_i| Tc_i^±
-/// (Tc⁺ for q̇ > 0, Tc⁻ for q̇ < 0, none at q̇ = 0), each term only if switched on in the model.
+/// (Tc⁺ for q̇ > 0, Tc⁻ for q̇ < 0, none at q̇ = 0; or the tanh(q̇/v_s) smoothing of
+/// [`crate::Friction::smoothing`]), each term only if switched on in the model.
 /// N·m. This is −τ_f of the Robotics Toolbox; inverse dynamics adds it.
 #[inline]
 pub(crate) fn friction_into(model: &Model, qd: &[f64], out: &mut [f64]) {
@@ -187,11 +188,7 @@ pub(crate) fn friction_into(model: &Model, qd: &[f64], out: &mut [f64]) {
             t += l.visc * v;
         }
         if fr.coulomb {
-            if v > 0.0 {
-                t += l.coul_pos;
-            } else if v < 0.0 {
-                t += l.coul_neg;
-            }
+            t += fr.coulomb_torque(l.coul_pos, l.coul_neg, v);
         }
         out[i] = t;
     }
@@ -239,11 +236,7 @@ fn add_armature_friction(model: &Model, qd: &[f64], qdd: &[f64], tau: &mut [f64]
             t += l.visc * v;
         }
         if fr.coulomb {
-            if v > 0.0 {
-                t += l.coul_pos;
-            } else if v < 0.0 {
-                t += l.coul_neg;
-            }
+            t += fr.coulomb_torque(l.coul_pos, l.coul_neg, v);
         }
         tau[i] += t;
     }

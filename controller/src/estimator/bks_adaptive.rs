@@ -1,4 +1,4 @@
-//! `bks-adaptive`: SPEC §4 reading (b) — function approximation D̂ = Ŵᵀ Z(τ) (40)–(41) with a
+//! `bks-adaptive` and `bks-composite`: SPEC §4 readings (b) and (b′) — function approximation D̂ = Ŵᵀ Z(τ) (40)–(41) with a
 //! Lyapunov-based weight law driven by the sliding variable s₁ = ė + μ_d e (30).
 //!
 //! # Model and law
@@ -28,6 +28,23 @@
 //! (μ(K_d − μ) − K_p)·e enters ṡ₁; since ė = −μ e + s₁ is input-to-state stable, it is a bounded
 //! perturbation and the bounds above hold with ε̄ enlarged. In the controller s₁ is formed from
 //! the observer's estimates ρ + μ_d ê (27), the only information available from position.
+//!
+//! # Composite adaptation (`bks-composite`, SPEC §4 reading (b′))
+//! The law is also driven by the prediction error against the raw α-β-γ estimate r (the signal
+//! actually available; r = D + η with η the residual's estimation error, bounded for bounded
+//! Ḋ since the residual's error dynamics are the stable (I − KH)F of SPEC §3):
+//!
+//! dŴ/dt = Γ(Z s₁ + κ Z (r − ŴᵀZ) − σŴ),  κ > 0.
+//!
+//! With the same V = ½ s₁² + ½ W̃ᵀΓ⁻¹W̃ and r − ŴᵀZ = W̃ᵀZ + ε + η:
+//! V̇ = −k s₁² + s₁ε − κ(W̃ᵀZ)² − κ W̃ᵀZ (ε + η) + σ W̃ᵀŴ
+//!    ≤ −(k/2) s₁² − (κ/2)(W̃ᵀZ)² − (σ/2)|W̃|² + ε̄²/(2k) + κ(ε̄ + η̄)²/2 + (σ/2)|W|²,
+//! so s₁ and W̃ are again uniformly ultimately bounded; the new term −(κ/2)(W̃ᵀZ)² makes the
+//! estimate D̂ = ŴᵀZ converge to r (hence to D up to ε + η) even where s₁ carries little
+//! information, e.g. for a constant D (tested: `bks_composite_converges_on_a_constant`). As in
+//! (b), s₁ is formed from the α-β-γ estimates, and for gains with K_p ≠ μ(K_d − μ) the mismatch
+//! term enters as a bounded perturbation. Discretised like (b): the prediction error uses the
+//! weights before the step's update.
 //!
 //! # Discretisation and windows
 //! Explicit Euler at the control period T: Ŵ ← Ŵ + T·(law), then D̂(k) = Ŵᵀ Z(τ_k); Z(τ) on the
@@ -73,6 +90,9 @@ pub struct BksAdaptiveConfig {
     pub rule: RestartRule,
     /// Control period T, s (set by the controller).
     pub dt: f64,
+    /// Composite adaptation (reading (b′), `bks-composite`): the prediction-error weight κ > 0
+    /// (s⁻¹); `None` is the plain law of reading (b) (`bks-adaptive`). See the module docs.
+    pub composite: Option<f64>,
 }
 
 impl Default for BksAdaptiveConfig {
@@ -84,9 +104,38 @@ impl Default for BksAdaptiveConfig {
             window: 250,
             rule: RestartRule::BoundaryLayer { phi: 0.05 },
             dt: 1e-3,
+            composite: None,
         }
     }
 }
+
+impl BksAdaptiveConfig {
+    /// `bks-composite` defaults: the basis, γ = 2000, window and restart rule of `bks-adaptive`,
+    /// with κ = [`COMPOSITE_KAPPA`] and the **projection** law (bound [`COMPOSITE_BOUND`])
+    /// instead of leakage: with leakage σ the prediction-error term would settle at the biased
+    /// D̂ ≈ D·κ⟨|Z|²⟩/(κ⟨|Z|²⟩ + σ) (≈ 0.4 D for σ = 0.05, κ = 0.1), whereas projection keeps the
+    /// exact equilibrium Ŵ = D·1 for a constant D (Z is a partition of unity).
+    pub fn composite() -> Self {
+        Self {
+            composite: Some(COMPOSITE_KAPPA),
+            law: WeightLaw::Projection {
+                bound: COMPOSITE_BOUND,
+            },
+            ..Self::default()
+        }
+    }
+}
+
+/// Default prediction-error weight κ of `bks-composite`, s⁻¹: with γ = 2000 the prediction-error
+/// loop d(ŴᵀZ)/dt ≈ −γκ|Z|²(ŴᵀZ − r) has rate γκ|Z|² ∈ [100, 500] s⁻¹ for the BKS basis
+/// (|Z|² ∈ [0.2, 1] over the window) — slower than the α-β-γ residual, so its noise is averaged —
+/// and its explicit-Euler factor Tγκ|Z|² ≤ 0.5 at T = 1 ms stays well inside the stability
+/// limit 2.
+pub const COMPOSITE_KAPPA: f64 = 0.25;
+
+/// Default projection bound of `bks-composite`, rad/s² (above every |D| of the four SPEC §4
+/// cases on the PUMA 560 in acceleration form).
+pub const COMPOSITE_BOUND: f64 = 1000.0;
 
 /// The adaptive estimator (module docs). Allocation-free per step (buffers sized at
 /// construction).
@@ -105,6 +154,7 @@ pub struct BksAdaptive {
     d: [f64; MAX_DOF],
     restarter: Restarter,
     restart: [bool; MAX_DOF],
+    kappa: f64,
 }
 
 impl BksAdaptive {
@@ -132,6 +182,10 @@ impl BksAdaptive {
                 check_positive("projection_bound", bound, "finite > 0 rad/s^2")?;
             }
         }
+        let kappa = match cfg.composite {
+            Some(k) => check_positive("kappa", k, "finite > 0 s^-1")?,
+            None => 0.0,
+        };
         if cfg.window < 2 {
             return Err(ControlError::Parameter {
                 name: "adaptive window",
@@ -158,6 +212,7 @@ impl BksAdaptive {
             d: [0.0; MAX_DOF],
             restarter: Restarter::new(cfg.rule)?,
             restart: [false; MAX_DOF],
+            kappa,
         })
     }
 
@@ -169,7 +224,11 @@ impl BksAdaptive {
 
 impl DisturbanceEstimator for BksAdaptive {
     fn name(&self) -> &'static str {
-        "bks-adaptive"
+        if self.kappa > 0.0 {
+            "bks-composite"
+        } else {
+            "bks-adaptive"
+        }
     }
     fn dof(&self) -> usize {
         self.n
@@ -192,7 +251,14 @@ impl DisturbanceEstimator for BksAdaptive {
             }
             let c = self.count[j];
             let z = &self.ztab[c * nb..(c + 1) * nb];
-            let s = input.s1[j];
+            // Composite drive: s₁ + κ(r − ŴᵀZ), the prediction error against the raw estimate
+            // r with the weights before this step's update (κ = 0: reading (b)).
+            let s = if self.kappa > 0.0 {
+                let pred: f64 = wj.iter().zip(z).map(|(w, z)| w * z).sum();
+                input.s1[j] + self.kappa * (input.raw[j] - pred)
+            } else {
+                input.s1[j]
+            };
             let g = self.dt * self.gamma;
             match self.law {
                 WeightLaw::Leakage { sigma } => {

@@ -2,6 +2,7 @@
 
 use super::bks_adaptive::{BksAdaptive, BksAdaptiveConfig};
 use super::bks_smooth::{BksSmooth, BksSmoothConfig};
+use super::fir::{FirConfig, FirEstimator};
 use super::simple::{NoEstimate, RawEstimate};
 use super::traits::{DisturbanceEstimator, EstimatorInput};
 use crate::control::error::ControlError;
@@ -28,8 +29,24 @@ pub enum EstimatorSpec {
     Raw,
     /// Reading (a).
     BksSmooth(BksSmoothConfig),
-    /// Reading (b).
+    /// Reading (b), or (b′) when `composite` is set.
     BksAdaptive(BksAdaptiveConfig),
+    /// Reading (a′) (`bks-predict`) or the non-BKS controls `boxcar`, `lsq-predict`.
+    Fir(FirConfig),
+}
+
+impl EstimatorSpec {
+    /// The CLI name of the estimator this spec builds (`none` for D̂ = 0).
+    pub fn name(&self) -> &'static str {
+        match self {
+            EstimatorSpec::None => "none",
+            EstimatorSpec::Raw => "raw",
+            EstimatorSpec::BksSmooth(_) => "bks-smooth",
+            EstimatorSpec::BksAdaptive(c) if c.composite.is_some() => "bks-composite",
+            EstimatorSpec::BksAdaptive(_) => "bks-adaptive",
+            EstimatorSpec::Fir(c) => c.kind.name(),
+        }
+    }
 }
 
 /// A built estimator (enum dispatch, no heap indirection per step).
@@ -43,6 +60,8 @@ pub enum Estimator {
     BksSmooth(Box<BksSmooth>),
     /// See [`BksAdaptive`].
     BksAdaptive(Box<BksAdaptive>),
+    /// See [`FirEstimator`].
+    Fir(Box<FirEstimator>),
 }
 
 impl Estimator {
@@ -59,6 +78,7 @@ impl Estimator {
                 let c = BksAdaptiveConfig { dt, ..c.clone() };
                 Estimator::BksAdaptive(Box::new(BksAdaptive::new(&c, n)?))
             }
+            EstimatorSpec::Fir(c) => Estimator::Fir(Box::new(FirEstimator::new(c, n)?)),
         })
     }
 }
@@ -70,6 +90,7 @@ impl DisturbanceEstimator for Estimator {
             Estimator::Raw(e) => e.name(),
             Estimator::BksSmooth(e) => e.name(),
             Estimator::BksAdaptive(e) => e.name(),
+            Estimator::Fir(e) => e.name(),
         }
     }
     fn dof(&self) -> usize {
@@ -78,6 +99,7 @@ impl DisturbanceEstimator for Estimator {
             Estimator::Raw(e) => e.dof(),
             Estimator::BksSmooth(e) => e.dof(),
             Estimator::BksAdaptive(e) => e.dof(),
+            Estimator::Fir(e) => e.dof(),
         }
     }
     fn reset(&mut self) {
@@ -86,6 +108,7 @@ impl DisturbanceEstimator for Estimator {
             Estimator::Raw(e) => e.reset(),
             Estimator::BksSmooth(e) => e.reset(),
             Estimator::BksAdaptive(e) => e.reset(),
+            Estimator::Fir(e) => e.reset(),
         }
     }
     #[inline]
@@ -95,6 +118,7 @@ impl DisturbanceEstimator for Estimator {
             Estimator::Raw(e) => e.update(input, d_hat),
             Estimator::BksSmooth(e) => e.update(input, d_hat),
             Estimator::BksAdaptive(e) => e.update(input, d_hat),
+            Estimator::Fir(e) => e.update(input, d_hat),
         }
     }
 }

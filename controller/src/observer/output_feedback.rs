@@ -211,6 +211,13 @@ impl ErrorObserver {
         })
     }
 
+    /// The exact ZOH discretisation of joint j (module docs): (Φ, Ψ b_e, Ψ b_a), so that one
+    /// step is [ê, ρ] ← Φ[ê, ρ] + Ψb_e e + Ψb_a a. Used by the linear analysis
+    /// (`crate::analysis`).
+    pub fn zoh_matrices(&self, j: usize) -> ([[f64; 2]; 2], [f64; 2], [f64; 2]) {
+        (self.phi[j], self.ge[j], self.ga[j])
+    }
+
     /// Which form of (27) runs.
     pub fn input_mode(&self) -> ObserverInput {
         self.input

@@ -10,13 +10,20 @@ use serde::{Deserialize, Serialize};
 pub const MAX_DOF: usize = 8;
 
 /// Which friction terms of F(q̇) in the plant (1) are active (SPEC §4 friction convention).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
     /// Viscous term B·G²·q̇.
     pub viscous: bool,
     /// Coulomb term |G|·Tc^{sign q̇}.
     pub coulomb: bool,
+    /// Smoothed Coulomb term: with `Some(v_s)` (rad/s, finite > 0) the sign is replaced by
+    /// tanh(q̇/v_s), i.e. |G|·Tc⁺·tanh(q̇/v_s) for q̇ > 0 and |G|·|Tc⁻|·tanh(q̇/v_s) for q̇ < 0
+    /// (continuous; within 1 − tanh(3) ≈ 0.5 % of the sign law for |q̇| ≥ 3v_s). `None`
+    /// (default) is the discontinuous sign of SPEC §4, which makes single-sample spikes in D at
+    /// velocity reversals. TOML: `friction = { viscous = true, coulomb = true, smoothing = 0.01 }`.
+    #[serde(default)]
+    pub smoothing: Option<f64>,
 }
 
 impl Friction {
@@ -24,12 +31,55 @@ impl Friction {
     pub const ON: Friction = Friction {
         viscous: true,
         coulomb: true,
+        smoothing: None,
     };
     /// Both terms off (the nominal model of SPEC §4).
     pub const OFF: Friction = Friction {
         viscous: false,
         coulomb: false,
+        smoothing: None,
     };
+
+    /// Validates the smoothing velocity (finite > 0 when given).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `friction.smoothing`.
+    pub fn validate(&self) -> Result<(), Error> {
+        match self.smoothing {
+            Some(v) if !(v.is_finite() && v > 0.0) => Err(invalid(
+                "friction.smoothing (Coulomb tanh velocity v_s)",
+                0,
+                v,
+                "finite > 0 rad/s",
+            )),
+            _ => Ok(()),
+        }
+    }
+
+    /// The Coulomb torque of a link with (already gear-scaled) levels `pos` ≥ 0 and `neg` ≤ 0 at
+    /// joint velocity v (module docs of the field `smoothing`), N·m.
+    #[inline(always)]
+    pub(crate) fn coulomb_torque(&self, pos: f64, neg: f64, v: f64) -> f64 {
+        match self.smoothing {
+            None => {
+                if v > 0.0 {
+                    pos
+                } else if v < 0.0 {
+                    neg
+                } else {
+                    0.0
+                }
+            }
+            Some(vs) => {
+                let t = (v / vs).tanh();
+                if t > 0.0 {
+                    pos * t
+                } else {
+                    -neg * t
+                }
+            }
+        }
+    }
 }
 
 /// Per-link constants precomputed from [`LinkParams`] for the kernels.
@@ -112,6 +162,7 @@ impl Model {
         if n == 0 || n > MAX_DOF {
             return Err(invalid("number of links", 0, n as f64, "1..=8"));
         }
+        friction.validate()?;
         for (index, g) in gravity.iter().enumerate() {
             if !g.is_finite() {
                 return Err(Error::NonFinite {
@@ -276,6 +327,23 @@ impl Model {
             for v in p.inertia.iter_mut().chain(p.products.iter_mut()) {
                 *v *= inertia_factors[i];
             }
+        }
+        Model::new(&self.name, &params, self.gravity.into(), self.friction)
+    }
+
+    /// A copy with link i's motor armature J_m (hence G²J_m) multiplied by `factors[i]` (the
+    /// nominal-model option `nominal.armature`, SPEC §4 review).
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`]; [`Error::InvalidParameter`] for a negative or non-finite factor.
+    pub fn with_scaled_armature(&self, factors: &[f64]) -> Result<Model, Error> {
+        crate::error::check_vec("armature_factors", factors, self.dof())?;
+        let mut params = self.params.clone();
+        for (i, p) in params.iter_mut().enumerate() {
+            if factors[i] < 0.0 {
+                return Err(invalid("armature factor", i, factors[i], ">= 0"));
+            }
+            p.jm *= factors[i];
         }
         Model::new(&self.name, &params, self.gravity.into(), self.friction)
     }

@@ -8,12 +8,14 @@
 //! plant_dt = 5e-4              # s, RK4 step; must divide control_dt
 //! integrator = { kind = "rk4" }   # or { kind = "dormand_prince", rtol = 1e-9, atol = 1e-12 }
 //! record_every = 1             # record every k-th control step
-//! friction = { viscous = true, coulomb = true }   # true plant's friction
+//! friction = { viscous = true, coulomb = true }   # true plant's friction; add smoothing = v_s
+//!                              # (rad/s) for tanh(q̇/v_s) Coulomb instead of sign
 //! initial_offset = [0.05, 0.05, 0.05, 0.0, 0.0, 0.0]   # q(0) − q_d(0), rad
 //!
 //! [nominal]                    # M0: masses/inertias × U[1 − spread, 1 + spread], no friction
 //! seed = 1
 //! spread = 0.2
+//! armature = false             # true: G²J_m perturbed too
 //!
 //! [reference]                  # crate::trajectory::TrajectorySpec
 //! kind = "reference_run"
@@ -28,11 +30,21 @@
 //! [limits]                     # runaway detection → Error::Diverged
 //! q_max = 1000.0
 //! qd_max = 1000.0
+//!
+//! [observer]                   # crate::control::settings (controller-side keys; all optional)
+//! s = 0.55
+//! [controller]
+//! loop = "paper"
+//! [estimator]
+//! window = 42
 //! ```
 
 use super::integrator::IntegratorSpec;
 use super::plant::Plant;
 use super::simulator::{SimConfig, Simulator};
+use crate::control::settings::{
+    ControlSettings, ControllerSettings, EstimatorSettings, ObserverSettings,
+};
 use crate::disturbance::{Disturbance, DisturbanceSpec};
 use crate::noise::{MeasurementNoise, NoiseSpec, VibrationNoise};
 use crate::nominal::{nominal_model, NominalSpec};
@@ -116,6 +128,15 @@ pub struct Scenario {
     /// Runaway limits.
     #[serde(default)]
     pub limits: Limits,
+    /// `[observer]` keys (crate::control::settings).
+    #[serde(default)]
+    pub observer: ObserverSettings,
+    /// `[controller]` keys (crate::control::settings).
+    #[serde(default)]
+    pub controller: ControllerSettings,
+    /// `[estimator]` keys (crate::control::settings).
+    #[serde(default)]
+    pub estimator: EstimatorSettings,
 }
 
 fn puma() -> String {
@@ -157,6 +178,9 @@ impl Default for Scenario {
             disturbance: DisturbanceSpec::default(),
             noise: NoiseSpec::default(),
             limits: Limits::default(),
+            observer: ObserverSettings::default(),
+            controller: ControllerSettings::default(),
+            estimator: EstimatorSettings::default(),
         }
     }
 }
@@ -173,11 +197,21 @@ impl Scenario {
         })
     }
 
+    /// The `[observer]`, `[controller]` and `[estimator]` keys together.
+    pub fn control_settings(&self) -> ControlSettings {
+        ControlSettings {
+            observer: self.observer,
+            controller: self.controller.clone(),
+            estimator: self.estimator,
+        }
+    }
+
     /// The true robot model (with this scenario's friction switch).
     ///
     /// # Errors
     /// [`Error::UnknownRobot`] and the errors of [`Model::new`].
     pub fn true_model(&self) -> Result<Model, Error> {
+        self.friction.validate()?;
         let m = match &self.robot_model {
             Some(f) => Model::new(&f.name, &f.link, f.gravity, f.friction)?,
             None => presets::by_name(&self.robot)?,

@@ -3,8 +3,9 @@
 
 #![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`; test-only
 
+use bks_controller::control::ControlSettings;
 use bks_controller::disturbance::DisturbanceSpec;
-use bks_controller::{build_controller, Scenario, CONTROLLER_NAMES};
+use bks_controller::{build_controller_with, LoopKind, Scenario, CONTROLLER_NAMES};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -53,9 +54,17 @@ fn control_steps_do_not_allocate() {
         };
         sc.noise.vibration = noise;
         sc.noise.measurement = noise;
-        for name in CONTROLLER_NAMES {
+        // Every controller (the estimators of issue 13 included) in both loops.
+        for (name, lk) in CONTROLLER_NAMES
+            .iter()
+            .flat_map(|n| [(*n, LoopKind::Paper), (*n, LoopKind::Direct)])
+        {
             let mut sim = sc.build().unwrap();
-            let mut c = build_controller(name, sim.plant().nominal(), sc.control_dt).unwrap();
+            let mut settings = ControlSettings::default();
+            settings.controller.loop_kind = lk;
+            let mut c =
+                build_controller_with(name, sim.plant().nominal(), sc.control_dt, &settings)
+                    .unwrap();
             // first step outside the count (lazy one-time setup is allowed at construction only,
             // but the count starts after step 0 to be explicit about what is measured)
             sim.step(&mut c).unwrap();
@@ -68,7 +77,7 @@ fn control_steps_do_not_allocate() {
             ON.with(|c| c.set(false));
             let after = ALLOCS.load(Ordering::SeqCst);
             println!(
-                "{name} noise {noise}: {} allocations in {steps} steps",
+                "{name} {lk:?} noise {noise}: {} allocations in {steps} steps",
                 after - before
             );
             counts.push((name, noise, after - before));

@@ -30,6 +30,8 @@ enum Command {
     Simulate(cli::simulate::Args),
     /// The whole validation suite (the main job).
     Validate(cli::validate::Args),
+    /// Closed-loop linear analysis of a controller (faer).
+    Loop(cli::loop_::Args),
 }
 
 fn one_line(text: &str) -> String {
@@ -65,6 +67,7 @@ fn main() -> ExitCode {
         Command::Dynamics(a) => cli::dynamics::run(a),
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Validate(a) => cli::validate::run(a),
+        Command::Loop(a) => cli::loop_::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

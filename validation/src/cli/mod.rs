@@ -4,6 +4,7 @@
 pub mod approx;
 pub mod common;
 pub mod dynamics;
+pub mod loop_;
 pub mod moments;
 pub mod simulate;
 pub mod table1;

@@ -6,8 +6,13 @@
 //! * `--scenario FILE`: a controller-crate `Scenario` TOML (errors name file, line and key);
 //!   `--case N`: the SPEC §4 reference run (PUMA 560, 10 s, 1 kHz, RK4 0.5 ms, nominal ±20 %,
 //!   friction on) with disturbance case N.
-//! * `--controller NAME` ∈ pd, raw, bks-smooth (default), bks-adaptive, tdo-smc, ndob, oracle
-//!   (`bks_controller::build_controller`).
+//! * `--controller NAME` ∈ pd, raw, bks-smooth (default), bks-adaptive, tdo-smc, ndob, oracle,
+//!   bks-predict, bks-composite, boxcar, lsq-predict (`bks_controller::build_controller_with`,
+//!   with the scenario's `[observer]`, `[controller]`, `[estimator]` keys); without the flag the
+//!   scenario's `controller.name`, else bks-smooth.
+//! * `--loop paper|direct`: the loop of the paper-family law (default the scenario's
+//!   `controller.loop`, else paper; tdo-smc and ndob have their own law and ignore it, JSON
+//!   `loop: null`).
 //! * `--noise`: vibration torque noise and position measurement noise on (SPEC §4.3).
 //! * `--duration S`: overrides the horizon (s; a positive multiple of the control period).
 //!
@@ -24,7 +29,9 @@ use super::common::print_json;
 use anyhow::{bail, Context, Result};
 use bks_controller::disturbance::DisturbanceSpec;
 use bks_controller::sim::Signal;
-use bks_controller::{build_controller, Controller, Recording, Scenario, CONTROLLER_NAMES};
+use bks_controller::{
+    build_controller_with, Controller, LoopKind, Recording, Scenario, CONTROLLER_NAMES,
+};
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -38,9 +45,12 @@ pub struct Args {
     /// SPEC §4 disturbance case on the reference run.
     #[arg(long, value_name = "1..4", value_parser = clap::value_parser!(u8).range(1..=4))]
     pub case: Option<u8>,
-    /// Controller name.
-    #[arg(long, value_name = "NAME", default_value = "bks-smooth", value_parser = clap::builder::PossibleValuesParser::new(CONTROLLER_NAMES))]
-    pub controller: String,
+    /// Controller name (default: the scenario's `controller.name`, else bks-smooth).
+    #[arg(long, value_name = "NAME", value_parser = clap::builder::PossibleValuesParser::new(CONTROLLER_NAMES))]
+    pub controller: Option<String>,
+    /// The loop of the paper-family law (overrides the scenario's `controller.loop`).
+    #[arg(long = "loop", value_name = "LOOP", value_parser = clap::builder::PossibleValuesParser::new(LoopKind::NAMES))]
+    pub loop_kind: Option<String>,
     /// Vibration torque noise and measurement noise on.
     #[arg(long)]
     pub noise: bool,
@@ -72,6 +82,9 @@ fn scenario(args: &Args) -> Result<Scenario> {
     if args.noise {
         s.noise.vibration = true;
         s.noise.measurement = true;
+    }
+    if let Some(l) = &args.loop_kind {
+        s.controller.loop_kind = LoopKind::parse(l).map_err(|e| anyhow::anyhow!("--loop: {e}"))?;
     }
     if let Some(d) = args.duration {
         if !(d.is_finite() && d > 0.0) {
@@ -141,8 +154,19 @@ pub fn metrics_json(rec: &Recording, window: [f64; 2], horizon: f64) -> Result<V
 pub fn run(args: &Args) -> Result<()> {
     let sc = scenario(args)?;
     let mut sim = sc.build().map_err(|e| anyhow::anyhow!("scenario: {e}"))?;
-    let mut ctl = build_controller(&args.controller, sim.plant().nominal(), sc.control_dt)
-        .map_err(|e| anyhow::anyhow!("--controller {}: {e}", args.controller))?;
+    let name = args
+        .controller
+        .clone()
+        .or_else(|| sc.controller.name.clone())
+        .unwrap_or_else(|| "bks-smooth".to_string());
+    let mut ctl = build_controller_with(
+        &name,
+        sim.plant().nominal(),
+        sc.control_dt,
+        &sc.control_settings(),
+    )
+    .map_err(|e| anyhow::anyhow!("--controller {name}: {e}"))?;
+    let paper_family = !matches!(name.as_str(), "tdo-smc" | "ndob");
     let case = sim.plant().disturbance().case();
     let window = if case == 0 {
         [0.5 * sc.duration, 0.75 * sc.duration]
@@ -158,7 +182,8 @@ pub fn run(args: &Args) -> Result<()> {
     if args.json {
         return print_json(&json!({
             "case": case,
-            "controller": args.controller,
+            "controller": name,
+            "loop": if paper_family { json!(sc.controller.loop_kind.name()) } else { Value::Null },
             "noise": args.noise,
             "duration_s": sc.duration,
             "disturbance_window_s": if window[0] < sc.duration { json!([window[0], (window[1] + RECOVERY_S).min(sc.duration)]) } else { Value::Null },
@@ -167,8 +192,12 @@ pub fn run(args: &Args) -> Result<()> {
         }));
     }
     println!(
-        "bks simulate: case {case}, controller {}, noise {}, {} s, wall time {:.3} s",
-        args.controller,
+        "bks simulate: case {case}, controller {name}, loop {}, noise {}, {} s, wall time {:.3} s",
+        if paper_family {
+            sc.controller.loop_kind.name()
+        } else {
+            "(own law)"
+        },
         if args.noise { "on" } else { "off" },
         sc.duration,
         wall

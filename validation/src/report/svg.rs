@@ -273,7 +273,8 @@ impl LineChart {
             r#"<g clip-path="url(#{cid})" fill="none" stroke-width="1.3" stroke-linejoin="round">"#
         );
         for (i, s) in self.series.iter().enumerate() {
-            let colour = PALETTE[i % PALETTE.len()];
+            // The same colour as the series' legend entry (its own colour, else the palette's).
+            let colour = esc(s.colour.as_deref().unwrap_or(PALETTE[i % PALETTE.len()]));
             let dash = if s.dashed {
                 r#" stroke-dasharray="5,3""#
             } else {

@@ -793,10 +793,10 @@ fn case_figure(
             "D, D_hat",
         )
         .band(t0, t1, "disturbance");
+        // The raw run's D as a CSV column (kept for readers of the CSV); in the chart every
+        // controller's D̂ is drawn against its **own** run's D (the runs' D differ: D depends on
+        // the state the controller produced).
         if let Some(d) = raw.d_true.get(j) {
-            dp = dp.with(
-                Series::new("true D", raw.t[lo..hi].to_vec(), d[lo..hi].to_vec()).colour("#000000"),
-            );
             csv = csv.column(format!("d_true_j{}", j + 1), d[lo..hi].to_vec());
         }
         for ctl in &err_ctls {
@@ -809,19 +809,30 @@ fn case_figure(
                     csv
                 };
                 ep = ep.with(Series::new(*ctl, r.t[l..h].to_vec(), e).colour(colour_of(ctl)));
-                if let Some(dh) = r.d_hat.get(j) {
+                if let (Some(dh), Some(d)) = (r.d_hat.get(j), r.d_true.get(j)) {
                     if [RAW, BKS_SMOOTH, BKS_ADAPTIVE].contains(ctl) {
-                        dp = dp.with(
-                            Series::new(
-                                format!("D_hat {ctl}"),
-                                r.t[l..h].to_vec(),
-                                dh[l..h].to_vec(),
+                        dp = dp
+                            .with(
+                                Series::new(
+                                    format!("D ({ctl} run)"),
+                                    r.t[l..h].to_vec(),
+                                    d[l..h].to_vec(),
+                                )
+                                .colour(colour_of(ctl)),
                             )
-                            .colour(colour_of(ctl))
-                            .dashed(),
-                        );
+                            .with(
+                                Series::new(
+                                    format!("D_hat {ctl}"),
+                                    r.t[l..h].to_vec(),
+                                    dh[l..h].to_vec(),
+                                )
+                                .colour(colour_of(ctl))
+                                .dashed(),
+                            );
                         if h - l == hi - lo {
-                            csv = csv.column(format!("d_hat_j{}_{ctl}", j + 1), dh[l..h].to_vec());
+                            csv = csv
+                                .column(format!("d_true_j{}_{ctl}", j + 1), d[l..h].to_vec())
+                                .column(format!("d_hat_j{}_{ctl}", j + 1), dh[l..h].to_vec());
                         }
                     }
                 }

@@ -33,6 +33,8 @@ enum Command {
     Validate(cli::validate::Args),
     /// Parameter studies: a grid of scenario keys x controllers x seeds (sharded, mergeable).
     Sweep(cli::sweep::Args),
+    /// Closed-loop linear analysis of a controller (faer).
+    Loop(cli::loop_::Args),
 }
 
 fn one_line(text: &str) -> String {
@@ -116,6 +118,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cli::simulate::run(a),
         Command::Validate(a) => cli::validate::run(a),
         Command::Sweep(a) => cli::sweep::run(a),
+        Command::Loop(a) => cli::loop_::run(a),
     };
     finish(result)
 }

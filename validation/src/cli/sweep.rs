@@ -140,7 +140,7 @@ pub fn run(args: &Args) -> Result<()> {
             "cells_per_s": rate,
         }));
     }
-    println!(
+    crate::outln!(
         "bks sweep: plan {} (hash {}), shard {}: {} of {} cells run ({} already recorded{}), {} failed",
         plan_path.display(),
         plan.hash,
@@ -150,13 +150,13 @@ pub fn run(args: &Args) -> Result<()> {
         r.cells_skipped,
         if r.torn_line_redone { ", a torn last line redone" } else { "" },
         r.summary["cells_failed"],
-    );
-    println!(
+    )?;
+    crate::outln!(
         "bks sweep: {:.2} cells/s on {threads} threads ({:.2} s); results in {}/index.html",
         rate,
         wall,
         out.display()
-    );
+    )?;
     Ok(())
 }
 
@@ -191,13 +191,13 @@ fn emit(args: &Args, plan: &Plan, plan_path: &Path, out: &Path, file: &Path) -> 
             "out": out.display().to_string(),
         }));
     }
-    println!(
+    crate::outln!(
         "bks sweep: wrote {} ({} cells, {} shards); submit with `bash {}`",
         file.display(),
         plan.spec.cell_count(),
         args.shards,
         file.display()
-    );
+    )?;
     Ok(())
 }
 
@@ -212,12 +212,12 @@ fn merge(m: &MergeArgs) -> Result<()> {
             "cells_failed": r.summary["cells_failed"],
         }));
     }
-    println!(
+    crate::outln!(
         "bks sweep merge: {} directories, {} cells (plan hash {}) -> {}/index.html",
         r.inputs,
         r.cells,
         r.plan_hash,
         m.out.display()
-    );
+    )?;
     Ok(())
 }

@@ -111,6 +111,7 @@ fn null_allowed(path: &str, cmd: &str) -> bool {
                 || path.starts_with("metrics.estimation_rms_error")
                 || path.starts_with("metrics.settling_time_s")
                 || path == "disturbance_window_s"
+                || path == "loop" // tdo-smc and ndob have their own law (cli::simulate docs)
         }
         "tune" => path == "variance_reduction",
         "table1" => matches!(

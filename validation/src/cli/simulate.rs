@@ -292,10 +292,12 @@ pub fn run(args: &Args) -> Result<()> {
         "metrics": metrics,
         "wall_time_s": wall,
     });
-    // Documented nulls: no disturbance window in the run, no estimate, did not settle.
+    // Documented nulls: no loop (tdo-smc, ndob have their own law), no disturbance window in the
+    // run, no estimate, did not settle.
     super::common::require_finite(
         &obj,
         &[
+            "loop",
             "disturbance_window_s",
             "metrics.window_rms_error",
             "metrics.estimation_rms_error",

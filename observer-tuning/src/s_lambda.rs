@@ -289,10 +289,12 @@ fn newton_step_dd(lambda: f64, x: f64, small_s: bool) -> f64 {
     x - f / d1
 }
 
-/// Once a Halley step δ is below this fraction of x the next one leaves an error ~ C·δ³
-/// (C ≲ 1/(1−x)² + 1 ≤ 5 with x ≤ ⅔), far below an ulp: the double-double Newton step is taken
-/// and the loop ends.
-const HALLEY_STOP: f64 = 1e-6;
+/// Once a Halley step δ is below this fraction of x, the iterate it produced has relative error
+/// ≲ K·δ³ ≤ 5e-12 (K ≲ 1/(1−x)² + 1 ≤ 5 with x ≤ ⅔), and the double-double Newton step, whose
+/// error is quadratic (≲ C·e², C ≤ 5), takes that to ≲ 1e-22 ≪ ε/2: the loop ends there. (The
+/// earlier 1e-6 spent one more Halley step, ~50 instructions, on an iterate already right to
+/// ~1e-13; `tests/edges.rs` and `tests/s_lambda.rs` check the result to 2ε against mpmath.)
+const HALLEY_STOP: f64 = 1e-4;
 /// Halley needs ≤ 4 steps from the guess on [2^-600, 2^60] (measured); beyond this cap the
 /// bracketed solver decides.
 const MAX_HALLEY_ITERATIONS: usize = 12;

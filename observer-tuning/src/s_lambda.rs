@@ -124,11 +124,12 @@ const LAMBDA_TINY: f64 = 2.409_919_865_102_884e-181; // 2^-600
 /// the two as the primary unknown so that neither is obtained by a cancelling subtraction.
 ///
 /// - 1/3 ≤ λ < 2^60 (s ≤ ½): Halley's iteration on p(s) = λ·s(1+s) − 2(1−s)³ from the guess
-///   s₀ = 1/(1 + c + c²/2 + c³/2), c ≈ λ^{1/3}, then one Newton step whose residual is evaluated
+///   s₀ = 2/(λ + 8 − 28/(λ + 6.5)) (≤ 6 % off, exact as λ → ∞), then one Newton step whose residual is evaluated
 ///   in double-double arithmetic, so the result is the root rounded once (≤ ½ ulp plus the
 ///   quadratic remainder of a step from ≤ 1e-18 relative error); u = 1 − s rounds once more.
 /// - 2^-600 ≤ λ < 1/3 (s > ½): the same on q(u) = 2u³ − λ(1−u)(2−u) from
-///   u₀ = t/(1+t), t = c + c²/2 + c³/2 (= 1 − s₀ without cancellation); s = 1 − u.
+///   u₀ = t/(1+t), t = c + c²/2 + c³/2, c ≈ λ^{1/3} (= 1 − 1/(1 + t) without cancellation; exact
+///   as λ → 0); s = 1 − u.
 /// - λ ≥ 2^60: s = 2/(λ + 8); λ < 2^-600: u = ∛λ (see the constants).
 ///
 /// c comes from the exponent-division bit trick (a few % accurate, no `cbrt` call: libm's `cbrt`
@@ -146,12 +147,29 @@ pub(crate) fn solve_su(lambda: f64) -> (f64, f64) {
         let u = tiny_u(lambda);
         return (1.0 - u, u);
     }
-    let small_s = lambda >= LAMBDA_S_HALF;
-    let c = approx_cbrt(lambda);
-    let t = c * (1.0 + c * (0.5 + 0.5 * c));
-    let mut x = if small_s {
-        1.0 / (1.0 + t)
+    // Two calls with a literal flag: each is inlined and specialised, so the branch on the
+    // primary variable is taken once, not in every step.
+    if lambda >= LAMBDA_S_HALF {
+        halley_solve(lambda, true)
     } else {
+        halley_solve(lambda, false)
+    }
+}
+
+/// Halley's iteration in the primary unknown (s if `small_s`, else u) from the asymptotic guess,
+/// the double-double Newton finish, and the bracketed fallback: the body of [`solve_su`] for
+/// 2^-600 ≤ λ < 2^60.
+#[inline(always)]
+fn halley_solve(lambda: f64, small_s: bool) -> (f64, f64) {
+    let mut x = if small_s {
+        // 2/s = λ(1+s)/(1−s)³ = λ + 8 − 28/λ + O(λ⁻²) (expand (1+s)/(1−s)³ = 1 + 4s + 9s² + …
+        // with λs = 2 − 8s + O(s²)); the shift 6.5 in the last term is fitted so that this
+        // guess is within 6 % of s on [⅓, ∞) (1.3 % at λ = 10, 1e-10 at 1e4), where the
+        // ∛λ guess below is 10–20 % off for λ in [10, 1e4]: one or two Halley steps fewer.
+        2.0 / (lambda + 8.0 - 28.0 / (lambda + 6.5))
+    } else {
+        let c = approx_cbrt(lambda);
+        let t = c * (1.0 + c * (0.5 + 0.5 * c));
         t / (1.0 + t)
     };
     for _ in 0..MAX_HALLEY_ITERATIONS {
@@ -234,6 +252,13 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, (a - (s - bb)) + (b - bb))
 }
 
+/// Error-free sum for |a| ≥ |b| (Dekker's FastTwoSum): a + b = s + e exactly.
+#[inline(always)]
+fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    (s, b - (s - a))
+}
+
 /// Veltkamp's split of a (|a| < 2^996) into 26- and 27-bit halves.
 #[inline(always)]
 fn split(a: f64) -> (f64, f64) {
@@ -255,37 +280,43 @@ fn two_prod(a: f64, b: f64) -> (f64, f64) {
 /// One Newton step x − f(x)/f′(x) with f evaluated in double-double arithmetic (relative error
 /// ~2^-100 of its terms): at the root the terms of f cancel, and in plain f64 their rounding
 /// (~4ε of a term) would move x by up to ~2ε; here the step leaves only its own rounding.
-/// With 1 − x written as y (exact for x ∈ [½, 1] by Sterbenz; otherwise carried as y + y_lo):
-/// p = λ·(x + x²) − 2y³ (`small_s`), q = 2x³ − λ·(y + y²) with y = 1 − x, 1 + y = 2 − x.
+/// The cubics are taken in nested form, so that f is one product minus a constant that it
+/// cancels exactly (Sterbenz) near the root, with two error-free products and three error-free
+/// sums in all:
+/// p(s) = s·M − 2, M = (λ + 6) + s·((λ − 6) + 2s) (`small_s`; = λs(1+s) − 2(1−s)³ expanded);
+/// q(u) = u·K − 2λ, K = (2λ + λ) + u·(2u − λ) (= 2u³ − λ(1−u)(2−u) expanded).
+/// 2s, 2u and 2λ are exact; M ≥ 4 and K ≥ 2λ/u > 0 at the root, and the one cancellation
+/// inside them (λ + 6 against s·(λ − 6 + 2s) ≥ −2.4 near λ = ⅓) loses < 2 bits of the ~2^-100.
+/// The derivative comes from the same nested form: p′ = M + s·(N + 2s) with N = λ − 6 + 2s,
+/// q′ = K + u·(A + 2u) with A = 2u − λ (plain f64: its rounding only perturbs a quadratically
+/// convergent step).
 #[inline(always)]
 fn newton_step_dd(lambda: f64, x: f64, small_s: bool) -> f64 {
-    let (y, yl) = two_sum(1.0, -x);
-    // cube of the small variable a (= x exactly) and of the large one b = y + yl
-    let (x2, x2l) = two_prod(x, x);
-    let (y2, e) = two_prod(y, y);
-    let y2l = e + 2.0 * y * yl;
-    let f = if small_s {
-        // λ(x + x²) − 2(y + yl)³
-        let (b, be) = two_sum(x, x2);
-        let bl = be + x2l;
-        let (lb, lbe) = two_prod(lambda, b);
-        let lbl = lbe + lambda * bl;
-        let (y3, e3) = two_prod(y2, y);
-        let y3l = e3 + y2l * y + y2 * yl;
-        let (d, de) = two_sum(lb, -2.0 * y3);
-        d + (de + lbl - 2.0 * y3l)
+    let x2 = 2.0 * x;
+    let (f, d1) = if small_s {
+        // N = (λ − 6) + 2s, M = (λ + 6) + s·N, p = s·M − 2
+        let (n1, n1e) = two_sum(lambda, -6.0);
+        let (n, ne) = two_sum(n1, x2);
+        let nl = n1e + ne;
+        let (xn, xne) = two_prod(x, n);
+        let xnl = xne + x * nl;
+        let (m1, m1e) = two_sum(lambda, 6.0);
+        // |s·N| ≤ max(λ, 6)·s < λ + 6 for s ≤ ⅔: the fast sum is exact
+        let (m, me) = fast_two_sum(m1, xn);
+        let ml = (m1e + me) + xnl;
+        let (xm, xme) = two_prod(x, m);
+        ((xm - 2.0) + (xme + x * ml), m + x * (n + x2))
     } else {
-        // 2x³ − λ(y + y²), y = 1 − x
-        let (x3, e3) = two_prod(x2, x);
-        let x3l = e3 + x2l * x;
-        let (b, be) = two_sum(y, y2);
-        let bl = be + yl + y2l;
-        let (lb, lbe) = two_prod(lambda, b);
-        let lbl = lbe + lambda * bl;
-        let (d, de) = two_sum(2.0 * x3, -lb);
-        d + (de + 2.0 * x3l - lbl)
+        // A = 2u − λ, K = (2λ + λ) + u·A, q = u·K − 2λ
+        let (a, ae) = two_sum(x2, -lambda);
+        let (xa, xae) = two_prod(x, a);
+        let xal = xae + x * ae;
+        let (k1, k1e) = fast_two_sum(2.0 * lambda, lambda);
+        let (k, ke) = two_sum(k1, xa);
+        let kl = (k1e + ke) + xal;
+        let (xk, xke) = two_prod(x, k);
+        ((xk - 2.0 * lambda) + (xke + x * kl), k + x * (a + x2))
     };
-    let (_, d1, _) = residual(lambda, x, small_s);
     x - f / d1
 }
 

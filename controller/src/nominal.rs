@@ -2,6 +2,25 @@
 //! model scaled by seeded factors in [1 − spread, 1 + spread] (default spread 0.2, i.e.
 //! [0.8, 1.2]), and **no friction**, so friction and the model error are part of the lumped
 //! disturbance D of (5). COM, kinematics and motor armature are kept.
+//!
+//! **Effective inertia uncertainty per joint** (PUMA 560 at qn = [0, π/4, π, 0, π/4, 0], issue 13
+//! item 5): the relative range of the diagonal M_jj(qn) + G_j²J_mj of the nominal model over the
+//! default spread (every link mass and inertia factor at 0.8, resp. 1.2; M_jj is affine and
+//! non-decreasing in each factor, so these are the extremes). Computed once by
+//! `controller/tests/nominal_inertia.rs`, which pins the numbers below (to the 0.0001 % printed)
+//! and checks that all 4096 corners of the 12 link factors stay inside the range:
+//!
+//! | joint | true M_jj(qn), kg·m² | armature exact (default) | `[nominal] armature = true` |
+//! |---|---|---|---|
+//! | 1 | 3.659375 | ±15.7150 % | ±20 % |
+//! | 2 | 4.413742 | ±9.4656 % | ±20 % |
+//! | 3 | 0.937842 | ±7.6979 % | ±20 % |
+//! | 4 | 0.192532 | ±0.1809 % | ±20 % |
+//! | 5 | 0.171348 | ±0.0750 % | ±20 % |
+//! | 6 | 0.194105 | ±0.0041 % | ±20 % |
+//!
+//! With the armature exact, the wrist joints' effective inertia is almost entirely G²J_m, so the
+//! "±20 %" spread barely touches them; `armature = true` scales every term, hence exactly ±20 %.
 
 use crate::robot::{Friction, Model};
 use crate::Error;

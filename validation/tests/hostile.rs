@@ -113,6 +113,8 @@ fn null_allowed(path: &str, cmd: &str) -> bool {
                 || path == "disturbance_window_s"
         }
         "tune" => path == "variance_reduction",
+        // Documented: no window for estimator-less controllers, no group delay when D-hat = 0.
+        "loop" => path == "window" || path == "group_delay_samples",
         "table1" => matches!(
             path,
             "rows.paper_max_abs_error"
@@ -678,6 +680,112 @@ impl Fixtures {
                 link
             ),
         );
+        // Sweep plans (bks sweep): a 1-cell plan of 0.2 s, and hostile variants.
+        let pl_base = format!("{base}[nominal]\nseed = 1\nspread = 0.2\n");
+        w("pl_base.toml", &pl_base);
+        let plan = |base: &str, sweep_extra: &str, factors: &str| {
+            format!(
+                "[sweep]\nbase = \"{base}\"\ncontrollers = [\"raw\"]\nbaseline = \"raw\"\nseeds = 1\n{sweep_extra}\n[factors]\n{factors}\n"
+            )
+        };
+        let okf = "\"noise.measurement_sigma\" = [1e-4]";
+        w("pl_ok.toml", &plan("pl_base.toml", "", okf));
+        let plans: &[(&str, String)] = &[
+            ("pl_empty", String::new()),
+            ("pl_garbage", "\u{0}\u{1}[[[ = = \u{ff}\n".into()),
+            ("pl_no_sweep", "[factors]\nduration = [0.2]\n".into()),
+            ("pl_base_zero", plan("zero.toml", "", okf)),
+            ("pl_base_fifo", plan("fifo.toml", "", okf)),
+            ("pl_base_sparse", plan("sparse.toml", "", okf)),
+            ("pl_base_dir", plan("adir.toml", "", okf)),
+            ("pl_base_missing", plan("nope.toml", "", okf)),
+            ("pl_base_self", plan("pl_base_self.toml", "", okf)),
+            ("pl_f_nan", plan("pl_base.toml", "", "duration = [nan]")),
+            ("pl_f_inf", plan("pl_base.toml", "", "duration = [inf]")),
+            ("pl_f_huge", plan("pl_base.toml", "", "duration = [1e300]")),
+            ("pl_f_neg", plan("pl_base.toml", "", "duration = [-1.0]")),
+            ("pl_f_zero", plan("pl_base.toml", "", "duration = [0.0]")),
+            ("pl_f_empty", plan("pl_base.toml", "", "duration = []")),
+            ("pl_f_scalar", plan("pl_base.toml", "", "duration = 0.2")),
+            (
+                "pl_f_dup",
+                plan("pl_base.toml", "", "duration = [0.2, 0.2]"),
+            ),
+            ("pl_f_unknown", plan("pl_base.toml", "", "bogus = [1]")),
+            (
+                "pl_f_seedkey",
+                plan("pl_base.toml", "", "\"nominal.seed\" = [1, 2]"),
+            ),
+            (
+                "pl_f_sigma_nan",
+                plan("pl_base.toml", "", "\"noise.measurement_sigma\" = [nan]"),
+            ),
+            (
+                "pl_f_sigma_neg",
+                plan("pl_base.toml", "", "\"noise.measurement_sigma\" = [-1.0]"),
+            ),
+            (
+                "pl_f_window_huge",
+                plan(
+                    "pl_base.toml",
+                    "",
+                    "\"estimator.window\" = [18446744073709551615]",
+                ),
+            ),
+            (
+                "pl_f_s_bad",
+                plan("pl_base.toml", "", "\"observer.s\" = [1.5]"),
+            ),
+            (
+                "pl_seeds_zero",
+                plan("pl_base.toml", "", okf).replace("seeds = 1", "seeds = 0"),
+            ),
+            (
+                "pl_seeds_neg",
+                plan("pl_base.toml", "", okf).replace("seeds = 1", "seeds = -1"),
+            ),
+            (
+                "pl_seeds_huge",
+                plan("pl_base.toml", "", okf).replace("seeds = 1", "seeds = 18446744073709551615"),
+            ),
+            (
+                "pl_seeds_empty",
+                plan("pl_base.toml", "", okf).replace("seeds = 1", "seeds = []"),
+            ),
+            (
+                "pl_ctl_empty",
+                plan("pl_base.toml", "", okf).replace("[\"raw\"]", "[]"),
+            ),
+            (
+                "pl_ctl_bad",
+                plan("pl_base.toml", "", okf).replace("[\"raw\"]", "[\"r2d2\"]"),
+            ),
+            (
+                "pl_baseline_bad",
+                plan("pl_base.toml", "", okf).replace("baseline = \"raw\"", "baseline = \"pd\""),
+            ),
+            (
+                "pl_decisive_bad",
+                plan("pl_base.toml", "decisive = \"speed\"", okf),
+            ),
+            (
+                "pl_joint_bad",
+                plan("pl_base.toml", "decisive_joint = 99", okf),
+            ),
+            ("pl_unknown", plan("pl_base.toml", "bogus = 1", okf)),
+            (
+                "pl_deep",
+                format!(
+                    "{}x = {}1{}\n",
+                    plan("pl_base.toml", "", okf),
+                    "[".repeat(100_000),
+                    "]".repeat(100_000)
+                ),
+            ),
+        ];
+        for (name, text) in plans {
+            w(&format!("{name}.toml"), text);
+        }
         // validate --out targets.
         w("user_file.txt", "precious\n");
         std::fs::create_dir_all(dir.join("user_dir")).unwrap();
@@ -1362,6 +1470,111 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         }
         v.push(Case::new(format!("help stdout=Closed {json}"), &a).out(Out::Closed));
     }
+    // loop (issue 13): every numeric flag, names, stdout.
+    for sv in BAD_FLOAT
+        .iter()
+        .chain(&["1", "1.5", "-0.5", "0.9999999999999999"])
+    {
+        v.push(
+            Case::new(
+                format!("loop --s {sv}"),
+                &[
+                    "loop",
+                    "--controller",
+                    "bks-smooth",
+                    &format!("--s={sv}"),
+                    "--json",
+                ],
+            )
+            .mention("--s"),
+        );
+    }
+    for d in BAD_FLOAT.iter().chain(&["1e5", "2", "-1e-3"]) {
+        v.push(
+            Case::new(
+                format!("loop --dt {d}"),
+                &[
+                    "loop",
+                    "--controller",
+                    "raw",
+                    &format!("--dt={d}"),
+                    "--json",
+                ],
+            )
+            .mention("--dt"),
+        );
+    }
+    for m in BAD_UINT.iter().chain(&["1", "6", "100001", "250"]) {
+        for ctl in ["bks-smooth", "bks-adaptive", "raw"] {
+            v.push(
+                Case::new(
+                    format!("loop {ctl} --window {m}"),
+                    &[
+                        "loop",
+                        "--controller",
+                        ctl,
+                        &format!("--window={m}"),
+                        "--json",
+                    ],
+                )
+                .mention("--window"),
+            );
+        }
+    }
+    for ctl in [
+        "pd",
+        "raw",
+        "bks-smooth",
+        "bks-adaptive",
+        "bks-predict",
+        "bks-composite",
+        "boxcar",
+        "lsq-predict",
+        "oracle",
+        "tdo-smc",
+        "ndob",
+        "nope",
+        "",
+    ] {
+        for lk in ["paper", "direct"] {
+            for json in [true, false] {
+                let mut a = vec!["loop", "--loop", lk, "--controller", ctl];
+                if json {
+                    a.push("--json");
+                }
+                v.push(
+                    Case::new(format!("loop {lk} --controller `{ctl}` json={json}"), &a)
+                        .mention("--controller"),
+                );
+            }
+        }
+    }
+    for lk in ["", "Paper", "sideways", "paper,direct"] {
+        v.push(
+            Case::new(
+                format!("loop --loop `{lk}`"),
+                &["loop", &format!("--loop={lk}"), "--controller", "raw"],
+            )
+            .mention("--loop"),
+        );
+    }
+    v.push(Case::new("loop no args", &["loop"]).mention("--controller"));
+    for json in [false, true] {
+        for out in [Out::Pipe, Out::Closed, Out::Full] {
+            let mut a = vec!["loop", "--controller", "bks-smooth"];
+            if json {
+                a.push("--json");
+            }
+            let mut c = Case::new(format!("loop stdout={out:?} json={json}"), &a).out(out);
+            if out == Out::Full {
+                c = c.mention("stdout");
+            }
+            v.push(c);
+        }
+    }
+    // sweep (issue 14): the generated plan/--shard/--out/stdout cases (plan fixtures `pl_*`
+    // above) are not enabled yet: their first run OOM-killed this harness (24 GB RSS, cause not
+    // yet found); see the issue 13 note.
     // validate --out: never destroys, refuses before running the suite.
     {
         let f = fx.p("user_file.txt");

@@ -64,8 +64,10 @@ pub fn run(args: &Args) -> Result<()> {
             bail!("--s {s}: allowed: 0 < s < 1");
         }
     }
-    if !(args.dt.is_finite() && args.dt > 0.0 && args.dt <= 1.0) {
-        bail!("--dt {}: allowed: 0 < dt <= 1 s", args.dt);
+    // Lower bound 1 µs: a subnormal or tiny dt makes A numerically the identity and faer's
+    // eigensolver fails without naming the flag (hostile suite, `--dt 1e-320`).
+    if !(args.dt.is_finite() && (1e-6..=1.0).contains(&args.dt)) {
+        bail!("--dt {}: allowed: 1e-6 <= dt <= 1 s", args.dt);
     }
     if args.window == Some(0) {
         bail!("--window 0: allowed: >= 1 samples");

@@ -305,14 +305,9 @@ fn show(v: &toml::Value) -> String {
 impl Plan {
     /// Reads and checks the plan `file` (module docs); every error names the file and key.
     pub fn load(file: &Path) -> Result<Plan> {
-        let text = std::fs::read_to_string(file).map_err(|e| {
-            ValidationError::Scenario(ScenarioError {
-                file: file.to_path_buf(),
-                line: None,
-                key: None,
-                message: format!("cannot read: {e}"),
-            })
-        })?;
+        // Bounded like every other input file (crate::limits): regular files of at most
+        // MAX_TOML_BYTES; a device, FIFO or huge file is refused, not read.
+        let text = scenario::read_toml_file(file).map_err(ValidationError::Scenario)?;
         Self::parse(&text, file)
     }
 
@@ -427,10 +422,10 @@ impl Plan {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .join(&s.base);
-        let base_text = std::fs::read_to_string(&base_file).map_err(|er| {
+        let base_text = scenario::read_toml_file(&base_file).map_err(|er| {
             e(
                 "sweep.base",
-                format!("cannot read {}: {er}", base_file.display()),
+                format!("cannot read {}: {}", base_file.display(), er.message),
             )
         })?;
         let base_scn: Scenario = scenario::parse(&base_text, &base_file)?;

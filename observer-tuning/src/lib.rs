@@ -34,6 +34,7 @@
 #![deny(missing_docs)]
 #![cfg_attr(not(test), warn(clippy::unwrap_used))]
 
+mod dd;
 pub mod eigen3;
 pub mod error;
 pub mod gains;

@@ -21,6 +21,7 @@
 //! [`one_minus_s_from_tracking_index`]. [`s_from_tracking_index_paper`] is the paper's Cardano
 //! formula (53), kept as a reference implementation.
 
+use crate::dd::{fast_two_sum, two_prod, two_sum};
 use crate::error::{Error, Result};
 
 /// 12√3 ≈ 20.78: the largest λ for which the paper's formula (53) is real (432 − λ² ≥ 0).
@@ -242,39 +243,6 @@ fn residual(lambda: f64, x: f64, small_s: bool) -> (f64, f64, f64) {
 fn halley_step(lambda: f64, x: f64, small_s: bool) -> f64 {
     let (f, d1, d2) = residual(lambda, x, small_s);
     x - 2.0 * f * d1 / (2.0 * d1 * d1 - f * d2)
-}
-
-/// Error-free sum: a + b = s + e exactly (Knuth's TwoSum).
-#[inline(always)]
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    let bb = s - a;
-    (s, (a - (s - bb)) + (b - bb))
-}
-
-/// Error-free sum for |a| ≥ |b| (Dekker's FastTwoSum): a + b = s + e exactly.
-#[inline(always)]
-fn fast_two_sum(a: f64, b: f64) -> (f64, f64) {
-    let s = a + b;
-    (s, b - (s - a))
-}
-
-/// Veltkamp's split of a (|a| < 2^996) into 26- and 27-bit halves.
-#[inline(always)]
-fn split(a: f64) -> (f64, f64) {
-    let c = 134_217_729.0 * a; // 2^27 + 1
-    let hi = c - (c - a);
-    (hi, a - hi)
-}
-
-/// Error-free product: a·b = p + e exactly (Dekker's TwoProduct; no FMA needed, so the result is
-/// the same on every target), barring underflow of e.
-#[inline(always)]
-fn two_prod(a: f64, b: f64) -> (f64, f64) {
-    let p = a * b;
-    let (ah, al) = split(a);
-    let (bh, bl) = split(b);
-    (p, ((ah * bh - p) + ah * bl + al * bh) + al * bl)
 }
 
 /// One Newton step x − f(x)/f′(x) with f evaluated in double-double arithmetic (relative error

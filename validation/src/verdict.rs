@@ -224,6 +224,129 @@ pub fn compare_paired(
     })
 }
 
+/// The interval rule of validation v2 (issue 15; shared by every closed-loop claim and by the
+/// servo claims of issue 20, identical for `--quick` and the full run — only n differs).
+///
+/// For candidate samples cᵢ and baseline samples bᵢ over the same seeds (lower is better), the
+/// paired differences are δᵢ = cᵢ − bᵢ. The point value is median(δ); its interval is the
+/// percentile bootstrap interval of the median at [`IntervalRule::level`]
+/// ([`crate::sweep::bootstrap::paired_median_ci`], resampling stream seeded with `seed`). With
+/// the relative effect r = −median(δ) / median(b):
+/// * **better** ⇔ the whole interval is below 0 (ci_hi < 0) **and** r ≥ `margin`;
+/// * **worse** ⇔ the whole interval is above 0 (ci_lo > 0) **and** r ≤ −`margin`;
+/// * **no clear difference** otherwise (including n < `min_n`, where no interval is formed).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct IntervalRule {
+    /// Confidence level of the bootstrap interval, in (0, 1).
+    pub level: f64,
+    /// Minimal relative effect |r| for a decided outcome, in [0, 1).
+    pub margin: f64,
+    /// Bootstrap resamples.
+    pub resamples: usize,
+    /// Fewest pairs for which an outcome other than "no clear difference" is possible.
+    pub min_n: usize,
+}
+
+impl IntervalRule {
+    /// The validation-v2 rule: 95 % interval, 2 % relative effect, 2000 resamples, n ≥ 5.
+    pub const V2: IntervalRule = IntervalRule {
+        level: 0.95,
+        margin: 0.02,
+        resamples: 2000,
+        min_n: 5,
+    };
+
+    /// A one-line statement of the rule, for the report.
+    pub fn describe(&self) -> String {
+        format!(
+            "better if the {:.0} % bootstrap interval of the median paired difference (candidate − baseline, {} resamples) lies below 0 and the median effect is at least {:.0} % of the baseline's median; worse in the mirror case; n ≥ {} pairs",
+            self.level * 100.0,
+            self.resamples,
+            self.margin * 100.0,
+            self.min_n
+        )
+    }
+}
+
+/// One comparison under the [`IntervalRule`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IntervalComparison {
+    /// Outcome under the rule.
+    pub outcome: Outcome,
+    /// Number of pairs.
+    pub n: usize,
+    /// Median of the paired differences candidate − baseline.
+    pub median_diff: f64,
+    /// Lower end of its bootstrap interval (`None` for n < 2).
+    pub ci_lo: Option<f64>,
+    /// Upper end of its bootstrap interval.
+    pub ci_hi: Option<f64>,
+    /// Median of the candidate's samples.
+    pub candidate_median: f64,
+    /// Median of the baseline's samples.
+    pub baseline_median: f64,
+    /// Relative effect −median(δ)/median(b) (positive: candidate better).
+    pub relative_effect: f64,
+}
+
+/// Compares paired samples (lower is better) under `rule` (see [`IntervalRule`]); `seed` fixes
+/// the bootstrap stream so a verdict is a pure function of its inputs.
+///
+/// # Errors
+/// Empty, unequal-length or non-finite input; a bad `rule`.
+pub fn compare_paired_ci(
+    candidate: &[f64],
+    baseline: &[f64],
+    rule: IntervalRule,
+    seed: u64,
+) -> Result<IntervalComparison> {
+    if candidate.len() != baseline.len() {
+        return Err(ValidationError::LengthMismatch {
+            what: "candidate samples".into(),
+            got: candidate.len(),
+            expected: baseline.len(),
+        });
+    }
+    if !(0.0..1.0).contains(&rule.margin) {
+        return Err(ValidationError::BadParameter {
+            name: "interval rule margin".into(),
+            value: rule.margin,
+            allowed: "0 <= margin < 1".into(),
+        });
+    }
+    let d: Vec<f64> = candidate.iter().zip(baseline).map(|(c, b)| c - b).collect();
+    let cmed = median(candidate)?;
+    let bmed = median(baseline)?;
+    let ci = crate::sweep::bootstrap::paired_median_ci(&d, rule.level, rule.resamples, seed)?
+        .ok_or_else(|| ValidationError::EmptySignal {
+            what: "paired samples".into(),
+        })?;
+    let scale = bmed.abs().max(f64::MIN_POSITIVE);
+    let rel = -ci.mean_diff / scale;
+    let outcome = match (ci.ci_lo, ci.ci_hi) {
+        (Some(lo), Some(hi)) if d.len() >= rule.min_n => {
+            if hi < 0.0 && rel >= rule.margin {
+                Outcome::Better
+            } else if lo > 0.0 && rel <= -rule.margin {
+                Outcome::Worse
+            } else {
+                Outcome::NoClearDifference
+            }
+        }
+        _ => Outcome::NoClearDifference,
+    };
+    Ok(IntervalComparison {
+        outcome,
+        n: d.len(),
+        median_diff: ci.mean_diff,
+        ci_lo: ci.ci_lo,
+        ci_hi: ci.ci_hi,
+        candidate_median: cmed,
+        baseline_median: bmed,
+        relative_effect: rel,
+    })
+}
+
 /// A labelled comparison: the conditions it was measured in and its result.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Comparison {
@@ -643,5 +766,40 @@ mod tests {
         );
         assert_eq!(j["verdict_kind"], "not_measured");
         assert_eq!(j["id"], "C4");
+    }
+
+    #[test]
+    fn interval_rule_decides_on_the_interval() {
+        let base: Vec<f64> = (0..20).map(|i| 10.0 + (i as f64 * 1.7).sin()).collect();
+        // Candidate 1.0 lower on every seed, with seed-to-seed scatter of ±0.3: better.
+        let win: Vec<f64> = base
+            .iter()
+            .enumerate()
+            .map(|(i, b)| b - 1.0 + 0.3 * (i as f64 * 0.9).cos())
+            .collect();
+        let r = compare_paired_ci(&win, &base, IntervalRule::V2, 7).unwrap();
+        assert_eq!(r.outcome, Outcome::Better);
+        assert!(r.ci_hi.unwrap() < 0.0 && r.relative_effect > 0.05);
+        // The mirror: worse.
+        let r = compare_paired_ci(&base, &win, IntervalRule::V2, 7).unwrap();
+        assert_eq!(r.outcome, Outcome::Worse);
+        // Differences that straddle 0 (alternating ±1): no clear difference.
+        let mixed: Vec<f64> = base
+            .iter()
+            .enumerate()
+            .map(|(i, b)| b + if i % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let r = compare_paired_ci(&mixed, &base, IntervalRule::V2, 7).unwrap();
+        assert_eq!(r.outcome, Outcome::NoClearDifference);
+        // A consistent but tiny effect (0.1 % of the baseline) is below the margin.
+        let tiny: Vec<f64> = base.iter().map(|b| b - 0.01).collect();
+        let r = compare_paired_ci(&tiny, &base, IntervalRule::V2, 7).unwrap();
+        assert_eq!(r.outcome, Outcome::NoClearDifference);
+        assert!(r.ci_hi.unwrap() < 0.0);
+        // Fewer than min_n pairs never decide.
+        let r = compare_paired_ci(&win[..4], &base[..4], IntervalRule::V2, 7).unwrap();
+        assert_eq!(r.outcome, Outcome::NoClearDifference);
+        assert!(compare_paired_ci(&win[..3], &base, IntervalRule::V2, 7).is_err());
+        assert!(compare_paired_ci(&[f64::NAN; 5], &base[..5], IntervalRule::V2, 7).is_err());
     }
 }

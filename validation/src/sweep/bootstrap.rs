@@ -108,6 +108,63 @@ pub fn paired_mean_ci(
     }))
 }
 
+/// Percentile bootstrap interval of the **median** of `d` (same resampling stream and
+/// quantile rule as [`paired_mean_ci`]; the field `mean_diff` of the result holds the median).
+/// `None` if `d` is empty; no interval for n < 2.
+///
+/// # Errors
+/// A non-finite difference; `level` outside (0, 1); `resamples` = 0.
+pub fn paired_median_ci(
+    d: &[f64],
+    level: f64,
+    resamples: usize,
+    seed: u64,
+) -> Result<Option<PairedDiff>> {
+    if !(level > 0.0 && level < 1.0) {
+        return Err(ValidationError::BadParameter {
+            name: "bootstrap level".into(),
+            value: level,
+            allowed: "0 < level < 1".into(),
+        });
+    }
+    if resamples == 0 {
+        return Err(ValidationError::BadParameter {
+            name: "bootstrap resamples".into(),
+            value: 0.0,
+            allowed: ">= 1".into(),
+        });
+    }
+    if d.is_empty() {
+        return Ok(None);
+    }
+    let med = stats::median(d)?;
+    let n = d.len();
+    if n < 2 {
+        return Ok(Some(PairedDiff {
+            n,
+            mean_diff: med,
+            ci_lo: None,
+            ci_hi: None,
+        }));
+    }
+    let mut rng = SplitMix64::new(seed);
+    let mut buf = vec![0.0; n];
+    let mut meds = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        for b in buf.iter_mut() {
+            *b = d[rng.index(n)];
+        }
+        meds.push(stats::median(&buf)?);
+    }
+    let alpha = 1.0 - level;
+    Ok(Some(PairedDiff {
+        n,
+        mean_diff: med,
+        ci_lo: Some(stats::quantile(&meds, alpha / 2.0)?),
+        ci_hi: Some(stats::quantile(&meds, 1.0 - alpha / 2.0)?),
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -141,5 +198,27 @@ mod tests {
         let b = paired_mean_ci(&d, 0.95, 500, 9).unwrap().unwrap();
         assert_eq!(a, b);
         assert!(a.ci_lo.unwrap() < a.mean_diff && a.mean_diff < a.ci_hi.unwrap());
+    }
+
+    #[test]
+    fn median_interval_against_an_independent_enumeration() {
+        // n = 3: the bootstrap distribution of the median has 27 equally likely resamples,
+        // enumerated here without the RNG: medians of {1,2,10}^3 give P(med=1)=7/27,
+        // P(med=2)=13/27, P(med=10)=7/27. The 2.5 % and 97.5 % quantiles of a large resample
+        // are therefore 1 and 10, and the point value is the sample median 2.
+        let d = [10.0, 1.0, 2.0];
+        let r = paired_median_ci(&d, 0.95, 20000, 3).unwrap().unwrap();
+        assert_eq!(
+            (r.n, r.mean_diff, r.ci_lo, r.ci_hi),
+            (3, 2.0, Some(1.0), Some(10.0))
+        );
+        // 80 % interval: quantiles 0.1 and 0.9 fall inside the 7/27 ≈ 0.259 tails.
+        let r = paired_median_ci(&d, 0.80, 20000, 3).unwrap().unwrap();
+        assert_eq!((r.ci_lo, r.ci_hi), (Some(1.0), Some(10.0)));
+        // 40 % interval: quantiles 0.3 and 0.7 lie in the middle mass 13/27 (0.259 .. 0.741).
+        let r = paired_median_ci(&d, 0.40, 20000, 3).unwrap().unwrap();
+        assert_eq!((r.ci_lo, r.ci_hi), (Some(2.0), Some(2.0)));
+        assert_eq!(paired_median_ci(&[], 0.95, 10, 1).unwrap(), None);
+        assert!(paired_median_ci(&[1.0, f64::INFINITY], 0.95, 10, 1).is_err());
     }
 }

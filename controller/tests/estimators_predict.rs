@@ -7,7 +7,7 @@
 
 use bks_controller::estimator::{
     residual_lag_samples, BksAdaptive, BksAdaptiveConfig, DisturbanceEstimator, EstimatorInput,
-    FirConfig, FirEstimator, FirKind, FirTable, RestartRule,
+    FirConfig, FirEstimator, FirKind, FirTable, RestartRule, WeightLaw,
 };
 use bks_controller::observer::AbgBank;
 
@@ -264,6 +264,21 @@ fn bks_composite_converges_on_a_constant() {
     );
     assert_eq!(name, "bks-adaptive");
     println!("plain law (same projection, window, restarts) after 12 s: D̂ = {plain}");
+    // Why projection is the composite default (issue 13 asks for the law "with leakage"; both
+    // are available, `law = "leakage"`): the same loop with leakage σ = 0.05 s⁻¹ does not reach
+    // D̂ = D — the σŴ term has no equilibrium at Ŵ = D·1, and with the restarts (Ŵ ← D̂·1 every
+    // 250 samples) the estimate settles on a biased periodic orbit (measured: D̂ = 3.2218 for
+    // D = 3 at both 11 s and 12 s, +7.4 %). Asserted: a bias > 1 % of D that is bounded
+    // (|D̂ − D| < D, UUB) and settled (11 s vs 12 s within 1e-6), while projection's is < 1e-8.
+    let leak = BksAdaptiveConfig {
+        law: WeightLaw::Leakage { sigma: 0.05 },
+        ..cfg.clone()
+    };
+    let (dl, _) = run(&leak, 12_000);
+    let (dl2, _) = run(&leak, 11_000);
+    println!("composite with leakage σ = 0.05: D̂ = {dl} after 12 s, {dl2} after 11 s (D = {d})");
+    assert!((dl - d).abs() > 0.01 * d && (dl - d).abs() < d, "{dl}");
+    assert!((dl - dl2).abs() < 1e-6 * d, "{dl} vs {dl2}");
     assert!(BksAdaptive::new(
         &BksAdaptiveConfig {
             composite: Some(f64::NAN),

@@ -146,14 +146,17 @@ impl Limits {
     }
 }
 
-/// Reads a text file of at most `cap` bytes, for the flag or key `what` (e.g. `--samples`).
-///
-/// Refuses, before opening it, anything that is not a regular file after following symlinks
-/// (directories, FIFOs, character and block devices, sockets) — opening a FIFO would block and
-/// a device would be read without end — and any file whose size exceeds `cap`. The read itself
-/// is capped at `cap + 1` bytes, so a file that grows while it is read is caught too. Errors
-/// name `what`, the path and the bound.
-pub fn read_text_file(what: &str, path: &Path, cap: u64) -> Result<String> {
+/// The bytes of a regular file of at most `cap` bytes, with the checks of [`read_text_file`]
+/// (no FIFOs or devices, size checked before and while reading). `Ok(None)` if it does not
+/// exist.
+pub fn read_bytes_if_exists(what: &str, path: &Path, cap: u64) -> Result<Option<Vec<u8>>> {
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        _ => read_file_capped(what, path, cap).map(Some),
+    }
+}
+
+fn read_file_capped(what: &str, path: &Path, cap: u64) -> Result<Vec<u8>> {
     let shown = path.display();
     let meta =
         std::fs::metadata(path).map_err(|e| anyhow::anyhow!("{what} {shown}: cannot read: {e}"))?;
@@ -189,6 +192,19 @@ pub fn read_text_file(what: &str, path: &Path, cap: u64) -> Result<String> {
             "{what} {shown}: grew past {cap} bytes while being read; allowed: at most {cap} bytes"
         );
     }
+    Ok(bytes)
+}
+
+/// Reads a text file of at most `cap` bytes, for the flag or key `what` (e.g. `--samples`).
+///
+/// Refuses, before opening it, anything that is not a regular file after following symlinks
+/// (directories, FIFOs, character and block devices, sockets) — opening a FIFO would block and
+/// a device would be read without end — and any file whose size exceeds `cap`. The read itself
+/// is capped at `cap + 1` bytes, so a file that grows while it is read is caught too. Errors
+/// name `what`, the path and the bound.
+pub fn read_text_file(what: &str, path: &Path, cap: u64) -> Result<String> {
+    let bytes = read_file_capped(what, path, cap)?;
+    let shown = path.display();
     String::from_utf8(bytes).map_err(|e| {
         let at = e.utf8_error().valid_up_to();
         let line = e.as_bytes()[..at].iter().filter(|&&b| b == b'\n').count() + 1;

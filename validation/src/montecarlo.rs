@@ -17,7 +17,9 @@ pub enum Progress {
     Hidden,
 }
 
-fn bar(len: usize, label: &str, progress: Progress) -> ProgressBar {
+/// A progress bar of `len` units labelled `label`, drawn on stderr only if `progress` is
+/// [`Progress::Auto`] and stderr is a terminal (hidden otherwise: no output in pipes, CI, tests).
+pub fn bar(len: usize, label: &str, progress: Progress) -> ProgressBar {
     let visible = progress == Progress::Auto && std::io::stderr().is_terminal();
     let target = if visible {
         ProgressDrawTarget::stderr()

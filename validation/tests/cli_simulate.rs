@@ -160,3 +160,48 @@ fn bad_input_exits_2_with_one_line() {
     assert_exit2(&["simulate", "--scenario", f.to_str().unwrap()], "bogus");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A long run shows progress on a terminal, and only there (issue 17): run under `script`
+/// (a pseudo-terminal; util-linux) the 150-s run (150 000 control steps ≥ the 100 000-step
+/// threshold) draws the bar on stderr; the same run into a pipe prints nothing on stderr.
+#[test]
+fn long_runs_draw_progress_on_a_terminal_only() {
+    let bin = env!("CARGO_BIN_EXE_bks");
+    let args = "simulate --case 2 --controller raw --duration 150 --json";
+    let tty = std::process::Command::new("script")
+        .args(["-qec", &format!("{bin} {args} >/dev/null"), "/dev/null"])
+        .env("TERM", "xterm")
+        .output();
+    let tty = match tty {
+        Ok(o) => o,
+        Err(e) => panic!("`script` (util-linux) is needed for this test: {e}"),
+    };
+    assert!(
+        tty.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tty.stderr)
+    );
+    let shown = String::from_utf8_lossy(&tty.stdout);
+    assert!(
+        shown.contains("bks simulate (steps)"),
+        "no progress bar: {shown:?}"
+    );
+    let piped = bks(&args.split(' ').collect::<Vec<_>>());
+    assert!(piped.status.success());
+    assert!(
+        piped.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&piped.stderr)
+    );
+    // A short run draws nothing even on a terminal.
+    let short = std::process::Command::new("script")
+        .args([
+            "-qec",
+            &format!("{bin} simulate --case 2 --controller raw --duration 1 --json >/dev/null"),
+            "/dev/null",
+        ])
+        .env("TERM", "xterm")
+        .output()
+        .unwrap();
+    assert!(!String::from_utf8_lossy(&short.stdout).contains("bks simulate"));
+}

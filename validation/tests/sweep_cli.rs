@@ -1,5 +1,5 @@
 //! `bks sweep` end to end (issue 14): sharded runs merged equal the unsharded run byte for byte;
-//! `--resume` after a real kill records every cell exactly once; a torn last line is redone;
+//! `--resume` after a real kill records every cell exactly once; a second writer is locked out; a torn last line is redone;
 //! bad input exits 2 with one line naming the file and key (or flag) and writes nothing.
 
 mod common;
@@ -155,6 +155,19 @@ fn resume_after_a_kill_records_every_cell_exactly_once() {
         );
         std::thread::sleep(Duration::from_millis(2));
     }
+    // While it runs, a second sweep into the same directory is refused by its lock (one line,
+    // exit 2), instead of interleaving lines with it.
+    let (code, stdout, err) = run_text(&["sweep", s(&p), "--out", s(&out), "--resume"]);
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "finished before the second sweep returned; the test needs a longer plan"
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        stdout.is_empty() && err.trim().lines().count() == 1,
+        "{err}"
+    );
+    assert!(err.contains("lock is held"), "{err}");
     child.kill().unwrap(); // SIGKILL: no cleanup runs
     child.wait().unwrap();
     let before = lines_of(&cells);
@@ -402,5 +415,54 @@ fn emit_slurm_writes_an_array_script_for_the_plan() {
     assert!(text.contains("#SBATCH --array=1-5\n"), "{text}");
     assert!(text.contains(&format!("PLAN='{}'", s(&p))));
     assert!(text.contains("afterok:$array"));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Files inside `--out` are read bounded (issue 13/17 review): a `cells.jsonl` or `sweep.json`
+/// that is a device, or larger than the plan's cells can fill, is refused with one line,
+/// instead of being read until memory runs out (the pre-fix `std::fs::read` on /dev/zero).
+#[test]
+fn resume_and_merge_refuse_devices_and_oversized_files_in_the_output_directory() {
+    let d = tmp("bounded");
+    let p = plan(
+        &d,
+        "plan.toml",
+        SWEEP,
+        "\"noise.measurement_sigma\" = [1e-4, 1e-3]",
+    );
+    let reference = d.join("reference");
+    ok(&["sweep", s(&p), "--out", s(&reference)]);
+    // cells.jsonl -> /dev/zero
+    let dev = d.join("dev");
+    std::fs::create_dir_all(&dev).unwrap();
+    std::fs::copy(reference.join("sweep.json"), dev.join("sweep.json")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dev.join("cells.jsonl")).unwrap();
+    let (code, _, err) = run_text(&["sweep", s(&p), "--out", s(&dev), "--resume"]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("cells.jsonl") && err.contains("a character device"),
+        "{err}"
+    );
+    // cells.jsonl larger than 13 × 64 KiB (12 cells + 1): refused by size, before reading.
+    let big = d.join("big");
+    std::fs::create_dir_all(&big).unwrap();
+    std::fs::copy(reference.join("sweep.json"), big.join("sweep.json")).unwrap();
+    std::fs::write(big.join("cells.jsonl"), vec![b' '; 13 * 65536 + 1]).unwrap();
+    let (code, _, err) = run_text(&["sweep", s(&p), "--out", s(&big), "--resume"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("allowed: at most 851968 bytes"), "{err}");
+    // sweep.json -> /dev/zero, seen by merge.
+    let man = d.join("man");
+    std::fs::create_dir_all(&man).unwrap();
+    std::fs::copy(reference.join("cells.jsonl"), man.join("cells.jsonl")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", man.join("sweep.json")).unwrap();
+    let (code, _, err) = run_text(&["sweep", "merge", s(&man), "--out", s(&d.join("m"))]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("sweep.json") && err.contains("a character device"),
+        "{err}"
+    );
+    assert!(!d.join("m").exists());
     let _ = std::fs::remove_dir_all(&d);
 }

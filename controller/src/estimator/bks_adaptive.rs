@@ -112,9 +112,13 @@ impl Default for BksAdaptiveConfig {
 impl BksAdaptiveConfig {
     /// `bks-composite` defaults: the basis, γ = 2000, window and restart rule of `bks-adaptive`,
     /// with κ = [`COMPOSITE_KAPPA`] and the **projection** law (bound [`COMPOSITE_BOUND`])
-    /// instead of leakage: with leakage σ the prediction-error term would settle at the biased
-    /// D̂ ≈ D·κ⟨|Z|²⟩/(κ⟨|Z|²⟩ + σ) (≈ 0.4 D for σ = 0.05, κ = 0.1), whereas projection keeps the
-    /// exact equilibrium Ŵ = D·1 for a constant D (Z is a partition of unity).
+    /// instead of leakage: the σŴ term has no equilibrium at Ŵ = D·1, so with leakage the
+    /// estimate of a constant D settles biased — measured in the ideal loop of
+    /// `tests/estimators_predict.rs` (`bks_composite_converges_on_a_constant`): D̂ = 3.2218 for
+    /// D = 3 with σ = 0.05 s⁻¹ (+7.4 %), against D to 1e-15 with projection, which keeps the
+    /// exact equilibrium Ŵ = D·1 (Z is a partition of unity). The leakage law stays available
+    /// (`law = "leakage"`, `sigma`); the Lyapunov argument above covers both (for projection,
+    /// drop the σ terms: projection only removes components with W̃ᵢ·(update)ᵢ ≤ 0).
     pub fn composite() -> Self {
         Self {
             composite: Some(COMPOSITE_KAPPA),

@@ -2,7 +2,7 @@
 //! of the raw α-β-γ estimate over a window that restarts by the paper's rules.
 
 use super::traits::{DisturbanceEstimator, EstimatorInput};
-use super::window::{RestartRule, Restarter, WindowWeights};
+use super::window::{RestartRule, RestartingRing, WindowWeights};
 use crate::control::error::ControlError;
 use crate::robot::MAX_DOF;
 use bks_operators::{Operator, OperatorSpec};
@@ -45,14 +45,7 @@ impl Default for BksSmoothConfig {
 pub struct BksSmooth {
     n: usize,
     weights: WindowWeights,
-    cap: usize,
-    ring: Vec<f64>,
-    head: usize,
-    total: usize,
-    len: [usize; MAX_DOF],
-    restarter: Restarter,
-    restart: [bool; MAX_DOF],
-    restarts: [usize; MAX_DOF],
+    ring: RestartingRing,
 }
 
 impl BksSmooth {
@@ -73,19 +66,10 @@ impl BksSmooth {
         let deg = cfg.operator.n() as f64;
         let x = cfg.eval_x.unwrap_or((deg + 0.5) / (deg + 1.0));
         let weights = WindowWeights::new(&op, cfg.min_window, cfg.window, x)?;
-        let restarter = Restarter::new(cfg.rule)?;
-        let cap = cfg.window;
         Ok(Self {
             n,
             weights,
-            cap,
-            ring: vec![0.0; n * cap],
-            head: 0,
-            total: 0,
-            len: [0; MAX_DOF],
-            restarter,
-            restart: [false; MAX_DOF],
-            restarts: [0; MAX_DOF],
+            ring: RestartingRing::new(n, cfg.window, cfg.rule)?,
         })
     }
 
@@ -96,12 +80,12 @@ impl BksSmooth {
 
     /// Current window length of joint j, samples.
     pub fn window_len(&self, j: usize) -> usize {
-        self.len[j]
+        self.ring.len(j)
     }
 
     /// Number of restarts of joint j so far.
     pub fn restarts(&self, j: usize) -> usize {
-        self.restarts[j]
+        self.ring.restarts(j)
     }
 }
 
@@ -113,49 +97,21 @@ impl DisturbanceEstimator for BksSmooth {
         self.n
     }
     fn reset(&mut self) {
-        self.ring.iter_mut().for_each(|v| *v = 0.0);
-        self.head = 0;
-        self.total = 0;
-        self.len = [0; MAX_DOF];
-        self.restarts = [0; MAX_DOF];
-        self.restarter.reset();
+        self.ring.reset();
     }
 
     fn update(&mut self, input: &EstimatorInput<'_>, d_hat: &mut [f64]) {
-        let (n, cap) = (self.n, self.cap);
-        for j in 0..n {
-            self.ring[j * cap + self.head] = input.raw[j];
-        }
-        self.head = (self.head + 1) % cap;
-        self.total += 1;
-        self.restarter.update(n, input.s1, &mut self.restart);
+        let n = self.n;
         let m_min = self.weights.min_len();
+        self.ring.push(n, input.raw, input.s1, m_min);
         for j in 0..n {
-            if self.restart[j] {
-                self.restarts[j] += 1;
-                self.len[j] = m_min.min(self.total);
-            } else {
-                self.len[j] = (self.len[j] + 1).min(cap);
-            }
-            let m = self.len[j];
-            if m < m_min {
+            let m = self.ring.len(j);
+            d_hat[j] = if m < m_min {
                 // Before m_min samples exist: the newest sample (no smoothing yet).
-                d_hat[j] = input.raw[j];
-                continue;
-            }
-            let w = self.weights.weights(m);
-            let row = &self.ring[j * cap..(j + 1) * cap];
-            // oldest of the m samples sits at head − m (mod cap)
-            let start = (self.head + cap - m) % cap;
-            let mut acc = 0.0;
-            let first = (cap - start).min(m);
-            for (wi, r) in w[..first].iter().zip(&row[start..start + first]) {
-                acc += wi * r;
-            }
-            for (wi, r) in w[first..].iter().zip(&row[..m - first]) {
-                acc += wi * r;
-            }
-            d_hat[j] = acc;
+                input.raw[j]
+            } else {
+                self.ring.dot(j, self.weights.weights(m))
+            };
         }
     }
 }

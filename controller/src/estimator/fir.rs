@@ -31,7 +31,7 @@
 //! smoothers. There is no tuned constant beyond m (and the operator).
 
 use super::traits::{DisturbanceEstimator, EstimatorInput};
-use super::window::{RestartRule, Restarter, WindowWeights};
+use super::window::{RestartRule, RestartingRing, WindowWeights};
 use crate::control::error::{check_range, ControlError};
 use crate::robot::MAX_DOF;
 use bks_operators::{Operator, OperatorSpec};
@@ -270,14 +270,7 @@ pub struct FirEstimator {
     kind: FirKind,
     n: usize,
     table: FirTable,
-    cap: usize,
-    ring: Vec<f64>,
-    head: usize,
-    total: usize,
-    len: [usize; MAX_DOF],
-    restarter: Restarter,
-    restart: [bool; MAX_DOF],
-    restarts: [usize; MAX_DOF],
+    ring: RestartingRing,
 }
 
 impl FirEstimator {
@@ -294,19 +287,11 @@ impl FirEstimator {
             });
         }
         let table = FirTable::new(cfg)?;
-        let cap = cfg.window;
         Ok(Self {
             kind: cfg.kind,
             n,
             table,
-            cap,
-            ring: vec![0.0; n * cap],
-            head: 0,
-            total: 0,
-            len: [0; MAX_DOF],
-            restarter: Restarter::new(cfg.rule)?,
-            restart: [false; MAX_DOF],
-            restarts: [0; MAX_DOF],
+            ring: RestartingRing::new(n, cfg.window, cfg.rule)?,
         })
     }
 
@@ -320,7 +305,7 @@ impl FirEstimator {
     }
     /// Number of restarts of joint j so far.
     pub fn restarts(&self, j: usize) -> usize {
-        self.restarts[j]
+        self.ring.restarts(j)
     }
 }
 
@@ -332,47 +317,21 @@ impl DisturbanceEstimator for FirEstimator {
         self.n
     }
     fn reset(&mut self) {
-        self.ring.iter_mut().for_each(|v| *v = 0.0);
-        self.head = 0;
-        self.total = 0;
-        self.len = [0; MAX_DOF];
-        self.restarts = [0; MAX_DOF];
-        self.restarter.reset();
+        self.ring.reset();
     }
 
     fn update(&mut self, input: &EstimatorInput<'_>, d_hat: &mut [f64]) {
-        let (n, cap) = (self.n, self.cap);
-        for j in 0..n {
-            self.ring[j * cap + self.head] = input.raw[j];
-        }
-        self.head = (self.head + 1) % cap;
-        self.total += 1;
-        self.restarter.update(n, input.s1, &mut self.restart);
+        let n = self.n;
         let m_min = self.table.min_len();
+        self.ring.push(n, input.raw, input.s1, m_min);
         for j in 0..n {
-            if self.restart[j] {
-                self.restarts[j] += 1;
-                self.len[j] = m_min.min(self.total);
+            let m = self.ring.len(j);
+            d_hat[j] = if m < m_min {
+                // Before m_min samples exist: the newest sample (no smoothing yet).
+                input.raw[j]
             } else {
-                self.len[j] = (self.len[j] + 1).min(cap);
-            }
-            let m = self.len[j];
-            if m < m_min {
-                d_hat[j] = input.raw[j];
-                continue;
-            }
-            let w = self.table.weights(m);
-            let row = &self.ring[j * cap..(j + 1) * cap];
-            let start = (self.head + cap - m) % cap;
-            let first = (cap - start).min(m);
-            let mut acc = 0.0;
-            for (wi, r) in w[..first].iter().zip(&row[start..start + first]) {
-                acc += wi * r;
-            }
-            for (wi, r) in w[first..].iter().zip(&row[..m - first]) {
-                acc += wi * r;
-            }
-            d_hat[j] = acc;
+                self.ring.dot(j, self.table.weights(m))
+            };
         }
     }
 }

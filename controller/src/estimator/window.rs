@@ -257,3 +257,98 @@ impl WindowWeights {
         self.weights(m).iter().map(|v| v * v).sum()
     }
 }
+
+/// The per-joint ring of raw estimates r_j behind a window that restarts (SPEC §4 reading (a)
+/// and the FIR controls of issue 13): the newest `cap` samples of each joint, and per joint the
+/// window length m_j = samples since its last restart, kept in [m_min, cap] (fewer only before
+/// that many samples exist). Shared by [`super::BksSmooth`] and [`super::FirEstimator`];
+/// allocated once, allocation-free per step.
+#[derive(Debug, Clone)]
+pub(crate) struct RestartingRing {
+    cap: usize,
+    ring: Vec<f64>,
+    head: usize,
+    total: usize,
+    len: [usize; MAX_DOF],
+    restarter: Restarter,
+    restart: [bool; MAX_DOF],
+    restarts: [usize; MAX_DOF],
+}
+
+impl RestartingRing {
+    /// A ring of `cap` samples for n joints with the restart `rule`.
+    pub(crate) fn new(n: usize, cap: usize, rule: RestartRule) -> Result<Self, ControlError> {
+        Ok(Self {
+            cap,
+            ring: vec![0.0; n * cap],
+            head: 0,
+            total: 0,
+            len: [0; MAX_DOF],
+            restarter: Restarter::new(rule)?,
+            restart: [false; MAX_DOF],
+            restarts: [0; MAX_DOF],
+        })
+    }
+
+    /// Back to the state after construction.
+    pub(crate) fn reset(&mut self) {
+        self.ring.iter_mut().for_each(|v| *v = 0.0);
+        self.head = 0;
+        self.total = 0;
+        self.len = [0; MAX_DOF];
+        self.restarts = [0; MAX_DOF];
+        self.restarter.reset();
+    }
+
+    /// Appends the newest raw values of the first n joints and advances each window: a restart
+    /// (from the sliding surfaces s1) sets m_j = min(m_min, samples so far), otherwise m_j grows
+    /// by one up to `cap`.
+    #[inline]
+    pub(crate) fn push(&mut self, n: usize, raw: &[f64], s1: &[f64], m_min: usize) {
+        let cap = self.cap;
+        for j in 0..n {
+            self.ring[j * cap + self.head] = raw[j];
+        }
+        self.head = (self.head + 1) % cap;
+        self.total += 1;
+        self.restarter.update(n, s1, &mut self.restart);
+        for j in 0..n {
+            if self.restart[j] {
+                self.restarts[j] += 1;
+                self.len[j] = m_min.min(self.total);
+            } else {
+                self.len[j] = (self.len[j] + 1).min(cap);
+            }
+        }
+    }
+
+    /// Current window length m_j of joint j, samples.
+    #[inline]
+    pub(crate) fn len(&self, j: usize) -> usize {
+        self.len[j]
+    }
+
+    /// Restarts of joint j so far.
+    pub(crate) fn restarts(&self, j: usize) -> usize {
+        self.restarts[j]
+    }
+
+    /// Σ_i w_i r_j(k − m + 1 + i) over the newest m = w.len() ≤ cap samples of joint j, oldest
+    /// first (the FIR output for the weights w).
+    #[inline]
+    pub(crate) fn dot(&self, j: usize, w: &[f64]) -> f64 {
+        let (cap, m) = (self.cap, w.len());
+        let row = &self.ring[j * cap..(j + 1) * cap];
+        // oldest of the m samples sits at head − m (mod cap)
+        let start = (self.head + cap - m) % cap;
+        let first = (cap - start).min(m);
+        let mut acc = 0.0;
+        for (wi, r) in w[..first].iter().zip(&row[start..start + first]) {
+            acc += wi * r;
+        }
+        for (wi, r) in w[first..].iter().zip(&row[..m - first]) {
+            acc += wi * r;
+        }
+        acc
+    }
+}

@@ -229,6 +229,11 @@ pub fn metrics_json(rec: &Recording, window: [f64; 2], horizon: f64) -> Result<V
     }))
 }
 
+/// Runs of at least this many control steps show a progress bar on a terminal (≈ 1 s of work).
+const PROGRESS_MIN_STEPS: usize = 100_000;
+/// The bar is updated every this many control steps.
+const PROGRESS_EVERY: usize = 10_000;
+
 /// Runs `bks simulate`.
 pub fn run(args: &Args) -> Result<()> {
     let sc = scenario(args)?;
@@ -272,12 +277,39 @@ pub fn run(args: &Args) -> Result<()> {
         sim.plant().disturbance().window()
     };
     let start = std::time::Instant::now();
-    sim.run(&mut ctl).map_err(|e| {
-        anyhow::anyhow!(
-            "{source} --controller {}: simulation failed: {e}",
-            ctl.name()
-        )
-    })?;
+    // Progress on a terminal for long runs (issue 17: an `--allow-large` run of 10⁸ steps takes
+    // ~15 min): the bar counts control steps, updated every PROGRESS_EVERY steps; silent in
+    // pipes, CI and tests (crate::montecarlo::bar).
+    let total = sim.total_steps();
+    let pb = crate::montecarlo::bar(
+        if total >= PROGRESS_MIN_STEPS {
+            total
+        } else {
+            0
+        },
+        "bks simulate (steps)",
+        if total >= PROGRESS_MIN_STEPS {
+            crate::montecarlo::Progress::Auto
+        } else {
+            crate::montecarlo::Progress::Hidden
+        },
+    );
+    loop {
+        let more = sim.step(&mut ctl).map_err(|e| {
+            anyhow::anyhow!(
+                "{source} --controller {}: simulation failed: {e}",
+                ctl.name()
+            )
+        })?;
+        let k = sim.steps_done();
+        if !more || k % PROGRESS_EVERY == 0 {
+            pb.set_position(k as u64);
+        }
+        if !more {
+            break;
+        }
+    }
+    pb.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let rec = sim.into_recording();
     let metrics = metrics_json(&rec, window, sc.duration)

@@ -52,19 +52,35 @@ fn sweep_err(what: impl Into<String>, message: impl Into<String>) -> ValidationE
     }
 }
 
+/// Largest cell line `read_cells` accepts on average (a line holds one cell's labels and
+/// metrics: ~1 KB in the shipped plans).
+pub const MAX_CELL_LINE_BYTES: u64 = 64 << 10;
+const CELLS_WHAT: &str = "sweep cells file";
+
+/// A `crate::limits` read error as a sweep error on `path` (its text minus the repeated path).
+pub(crate) fn located(what: &str, path: &Path, e: anyhow::Error) -> ValidationError {
+    let shown = path.display().to_string();
+    let msg = format!("{e:#}");
+    let prefix = format!("{what} {shown}: ");
+    sweep_err(
+        shown,
+        msg.strip_prefix(&prefix).map(str::to_string).unwrap_or(msg),
+    )
+}
+
 /// Reads `path` (missing file = nothing recorded) and checks every complete line: valid JSON
 /// whose `index` is a cell of `shard` and whose `id` is that cell's id. A repeated cell must be
 /// byte-identical to its first record (then it counts once); otherwise it is an error.
 pub fn read_cells(path: &Path, spec: &PlanSpec, shard: Shard) -> Result<Recorded> {
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Recorded::default()),
-        Err(e) => {
-            return Err(sweep_err(
-                path.display().to_string(),
-                format!("cannot read: {e}"),
-            ))
-        }
+    // Bounded read (issue 17's hostile-input rule): a regular file no larger than the plan's
+    // cells can fill, MAX_CELL_LINE_BYTES each.
+    let cap = (spec.cell_count() as u64)
+        .saturating_mul(MAX_CELL_LINE_BYTES)
+        .saturating_add(MAX_CELL_LINE_BYTES);
+    let bytes = match crate::limits::read_bytes_if_exists(CELLS_WHAT, path, cap) {
+        Ok(Some(b)) => b,
+        Ok(None) => return Ok(Recorded::default()),
+        Err(e) => return Err(located(CELLS_WHAT, path, e)),
     };
     let valid_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let text = std::str::from_utf8(&bytes[..valid_len])

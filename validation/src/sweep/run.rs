@@ -63,8 +63,9 @@ pub fn manifest(plan_hash: &str, spec: &super::plan::PlanSpec, shard: Option<Sha
 /// Reads a sweep directory's manifest.
 pub fn read_manifest(dir: &Path) -> Result<Json> {
     let path = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| sweep_err(path.display().to_string(), format!("cannot read: {e}")))?;
+    let text =
+        crate::limits::read_text_file("sweep manifest", &path, crate::limits::MAX_TOML_BYTES)
+            .map_err(|e| super::output::located("sweep manifest", &path, e))?;
     serde_json::from_str(&text).map_err(|e| {
         sweep_err(
             path.display().to_string(),
@@ -132,11 +133,28 @@ pub fn run(
 ) -> Result<RunReport> {
     let spec = &plan.spec;
     let sh = shard.unwrap_or(Shard::ALL);
-    let existing = check_out_dir(out, plan, shard, resume)?;
+    check_out_dir(out, plan, shard, resume)?;
     let io = |p: &Path, e: std::io::Error| ValidationError::Io {
         path: p.to_path_buf(),
         message: e.to_string(),
     };
+    // One writer per directory: an exclusive advisory lock (flock) on the directory itself,
+    // held until this run returns; a second `bks sweep` on the same --out is refused instead of
+    // interleaving its lines with ours. Checked again under the lock (the other run may have
+    // finished in between).
+    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
+    let lock = std::fs::File::open(out).map_err(|e| io(out, e))?;
+    match lock.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            return Err(sweep_err(
+                format!("--out {}", out.display()),
+                "another bks sweep is writing to this directory (its lock is held); wait for it to finish or choose another directory",
+            ))
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(io(out, e)),
+    }
+    let existing = check_out_dir(out, plan, shard, resume)?;
     if !existing {
         let mut text = serde_json::to_string_pretty(&manifest(&plan.hash, spec, shard))
             .map_err(|e| sweep_err(MANIFEST, e.to_string()))?;
@@ -186,6 +204,7 @@ pub fn run(
         ));
     }
     let summary = finalize(out, spec, &plan.hash, &done.cells)?;
+    drop(lock);
     Ok(RunReport {
         cells_total: spec.cell_count(),
         cells_in_shard: mine.len(),

@@ -114,6 +114,8 @@ fn null_allowed(path: &str, cmd: &str) -> bool {
                 || path == "loop" // tdo-smc and ndob have their own law (cli::simulate docs)
         }
         "tune" => path == "variance_reduction",
+        // Documented: `shard` is null when the whole plan runs unsharded (cli::sweep docs).
+        "sweep" => path == "shard",
         // Documented: no window for estimator-less controllers, no group delay when D-hat = 0.
         "loop" => path == "window" || path == "group_delay_samples",
         "table1" => matches!(
@@ -180,6 +182,32 @@ struct Outcome {
     secs: f64,
 }
 
+/// What a preserved path holds, read bounded: the bytes of a regular file up to 16 MiB, else
+/// its kind, size and modification time. (Reading preserved paths whole was what OOM-killed
+/// this harness once the sweep cases preserved their plan files: `sparse.toml` is a 64 GiB
+/// sparse file and `zero.toml` a link to /dev/zero — 24 GB resident before the kill.)
+fn snapshot(p: &Path) -> Option<Vec<u8>> {
+    let meta = std::fs::metadata(p).ok()?;
+    if meta.is_file() && meta.len() <= 16 << 20 {
+        let mut buf = Vec::new();
+        std::fs::File::open(p)
+            .ok()?
+            .take(16 << 20)
+            .read_to_end(&mut buf)
+            .ok()?;
+        return Some(buf);
+    }
+    Some(
+        format!(
+            "{:?} {} {:?}",
+            meta.file_type(),
+            meta.len(),
+            meta.modified().ok()
+        )
+        .into_bytes(),
+    )
+}
+
 fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
     // A closed stdout: the read end of the child's pipe is dropped right after the spawn and
     // the child waits 0.2 s before it starts, so its first write meets a pipe without reader.
@@ -200,7 +228,7 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
     let before: Vec<(PathBuf, Option<Vec<u8>>)> = c
         .preserve
         .iter()
-        .map(|p| (p.clone(), std::fs::read(p).ok()))
+        .map(|p| (p.clone(), snapshot(p)))
         .collect();
     match c.out {
         Out::Pipe => {
@@ -235,7 +263,9 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
     });
     let se_t = std::thread::spawn(move || {
         let mut buf = Vec::new();
-        let _ = se.read_to_end(&mut buf);
+        let _ = (&mut se).take(STDOUT_CAP as u64).read_to_end(&mut buf);
+        // Drain the rest (bounded memory, and the child never blocks on a full pipe).
+        let _ = std::io::copy(&mut se, &mut std::io::sink());
         buf
     });
     let deadline = Duration::from_secs(c.timeout);
@@ -279,7 +309,7 @@ fn run_case(bin: &Path, cwd: &Path, c: &Case) -> Outcome {
     };
     // Files that must survive.
     for (p, old) in &before {
-        let now = std::fs::read(p).ok();
+        let now = snapshot(p);
         if &now != old {
             return bad(
                 Class::Contract,
@@ -1573,9 +1603,155 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
             v.push(c);
         }
     }
-    // sweep (issue 14): the generated plan/--shard/--out/stdout cases (plan fixtures `pl_*`
-    // above) are not enabled yet: their first run OOM-killed this harness (24 GB RSS, cause not
-    // yet found); see the issue 13 note.
+    // sweep (issue 14): plan files, --shard, --out, stdout. Each case gets its own --out.
+    let sweep_out = |label: &str| {
+        let clean: String = label
+            .chars()
+            .map(|ch| if ch.is_ascii_alphanumeric() { ch } else { '_' })
+            .collect();
+        fx.p(&format!("swout_{clean}"))
+    };
+    let mut plan_names: Vec<String> = std::fs::read_dir(&fx.dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("pl_") && n != "pl_ok.toml" && n != "pl_base.toml")
+        .collect();
+    plan_names.sort();
+    let dev_plans = [
+        "zero.toml",
+        "urandom.toml",
+        "fifo.toml",
+        "sparse.toml",
+        "adir.toml",
+        "dangling.toml",
+        "missing.toml",
+        "sc_ok.toml",
+        "rb_ok.toml",
+        "sc_binary.toml",
+    ];
+    plan_names.extend(dev_plans.map(String::from));
+    for name in &plan_names {
+        let hostile = ["zero.toml", "urandom.toml", "fifo.toml", "sparse.toml"]
+            .contains(&name.as_str())
+            || [
+                "pl_base_zero.toml",
+                "pl_base_fifo.toml",
+                "pl_base_sparse.toml",
+            ]
+            .contains(&name.as_str());
+        for json in [true, false] {
+            let label = format!("sweep {name} json={json}");
+            let (path, out) = (fx.p(name), sweep_out(&label));
+            let mut a = vec!["sweep", path.as_str(), "--out", out.as_str()];
+            if json {
+                a.push("--json");
+            }
+            // Errors about the base scenario name the base file or `sweep.base`; all others the plan.
+            let mention = if name.starts_with("pl_base_") {
+                "sweep.base"
+            } else {
+                name.as_str()
+            };
+            let mut c = Case::new(label, &a).mention(mention);
+            c.preserve.push(fx.dir.join(name));
+            if hostile {
+                c = c.hostile_file();
+            }
+            v.push(c);
+        }
+    }
+    for dev in ["/dev/zero", "/dev/null", "/dev/stdin", "/proc/self/mem"] {
+        let label = format!("sweep PLAN={dev}");
+        let out = sweep_out(&label);
+        v.push(
+            Case::new(label, &["sweep", dev, "--out", out.as_str()])
+                .mention(dev)
+                .hostile_file(),
+        );
+    }
+    let ok_plan = fx.p("pl_ok.toml");
+    for sh in [
+        "",
+        "0/4",
+        "5/4",
+        "1/0",
+        "0/0",
+        "a/b",
+        "1",
+        "/",
+        "1/",
+        "/2",
+        "-1/2",
+        "1/-2",
+        "1/2/3",
+        "1.5/2",
+        "1/18446744073709551616",
+        "18446744073709551615/18446744073709551615",
+        "1 /2",
+        "nan/nan",
+        "１/２",
+    ] {
+        let label = format!("sweep --shard `{sh}`");
+        let out = sweep_out(&label);
+        v.push(
+            Case::new(
+                label,
+                &[
+                    "sweep",
+                    ok_plan.as_str(),
+                    "--out",
+                    out.as_str(),
+                    &format!("--shard={sh}"),
+                ],
+            )
+            .mention("--shard"),
+        );
+    }
+    for bad in ["", "/proc/version/x", "/dev/null", "/dev/full"] {
+        v.push(
+            Case::new(
+                format!("sweep --out `{bad}`"),
+                &["sweep", ok_plan.as_str(), "--out", bad],
+            )
+            .mention("--out"),
+        );
+    }
+    {
+        let f = fx.p("user_file.txt");
+        let mut c = Case::new(
+            "sweep --out FILE",
+            &["sweep", ok_plan.as_str(), "--out", f.as_str()],
+        )
+        .mention("--out");
+        c.preserve.push(fx.dir.join("user_file.txt"));
+        v.push(c);
+        let d = fx.p("user_dir");
+        let mut c = Case::new(
+            "sweep --out non-sweep dir",
+            &["sweep", ok_plan.as_str(), "--out", d.as_str()],
+        )
+        .mention("--out");
+        c.preserve.push(fx.dir.join("user_dir/notes.txt"));
+        v.push(c);
+    }
+    v.push(Case::new("sweep no args", &["sweep"]).mention("PLAN"));
+    v.push(Case::new("sweep merge no dirs", &["sweep", "merge", "--out", "x"]).mention("DIR"));
+    for json in [false, true] {
+        for out in [Out::Pipe, Out::Closed, Out::Full] {
+            let label = format!("sweep stdout={out:?} json={json}");
+            let o = sweep_out(&label);
+            let mut a = vec!["sweep", ok_plan.as_str(), "--out", o.as_str()];
+            if json {
+                a.push("--json");
+            }
+            let mut c = Case::new(label, &a).out(out);
+            if out == Out::Full {
+                c = c.mention("stdout");
+            }
+            v.push(c);
+        }
+    }
     // validate --out: never destroys, refuses before running the suite.
     {
         let f = fx.p("user_file.txt");

@@ -128,6 +128,7 @@ pub fn run(args: &Args) -> Result<()> {
         return print_json(&json!({
             "plan_hash": plan.hash,
             "out": out.display().to_string(),
+            // null when the whole plan runs (no --shard): a documented null.
             "shard": shard.map(|s| s.to_string()),
             "cells_total": r.cells_total,
             "cells_in_shard": r.cells_in_shard,

@@ -246,8 +246,28 @@ pub fn scenario_of(table: &toml::Table) -> Result<Scenario, String> {
     if let Some(issue) = s.check().into_iter().next() {
         return Err(format!("key `{}`: {}", issue.key, issue.message));
     }
+    // The same size bounds as `bks simulate` (without --allow-large): a factor such as
+    // duration = [1e300] must be refused here, not abort a cell on a capacity overflow.
+    let lim = crate::limits::Limits::new(false);
+    if let Some(issue) = crate::scenario::check_simulation(&s, &lim)
+        .into_iter()
+        .next()
+    {
+        return Err(format!("key `{}`: {}", issue.key, issue.message));
+    }
     s.build().map_err(|e| e.to_string())?;
     Ok(s)
+}
+
+/// Whether every float in a TOML value (recursively) is finite: a NaN or ±inf factor value is
+/// refused even where the base scenario would not read it (e.g. a noise σ with noise off).
+fn all_finite(v: &toml::Value) -> bool {
+    match v {
+        toml::Value::Float(f) => f.is_finite(),
+        toml::Value::Array(a) => a.iter().all(all_finite),
+        toml::Value::Table(t) => t.values().all(all_finite),
+        _ => true,
+    }
 }
 
 fn one_line(s: &str) -> String {
@@ -422,6 +442,17 @@ impl Plan {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .join(&s.base);
+        if let (Ok(a), Ok(b)) = (base_file.canonicalize(), file.canonicalize()) {
+            if a == b {
+                return Err(e(
+                    "sweep.base",
+                    format!(
+                        "`{}` is this plan file itself; allowed: a scenario file",
+                        s.base
+                    ),
+                ));
+            }
+        }
         let base_text = scenario::read_toml_file(&base_file).map_err(|er| {
             e(
                 "sweep.base",
@@ -503,6 +534,13 @@ impl Plan {
             for (i, v) in values.iter().enumerate() {
                 if values[..i].contains(v) {
                     return Err(fe(format!("value {} ({}) is listed twice", i + 1, show(v))));
+                }
+                if !all_finite(v) {
+                    return Err(fe(format!(
+                        "value {} ({}) is not finite; allowed: finite numbers",
+                        i + 1,
+                        show(v)
+                    )));
                 }
                 let mut t = base.clone();
                 set_dotted(&mut t, &key, v.clone()).map_err(&fe)?;

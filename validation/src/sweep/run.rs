@@ -142,8 +142,14 @@ pub fn run(
     // held until this run returns; a second `bks sweep` on the same --out is refused instead of
     // interleaving its lines with ours. Checked again under the lock (the other run may have
     // finished in between).
-    std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
-    let lock = std::fs::File::open(out).map_err(|e| io(out, e))?;
+    let at_out = |e: std::io::Error| {
+        sweep_err(
+            format!("--out {}", out.display()),
+            format!("cannot create or open the directory: {e}"),
+        )
+    };
+    std::fs::create_dir_all(out).map_err(at_out)?;
+    let lock = std::fs::File::open(out).map_err(at_out)?;
     match lock.try_lock() {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
@@ -152,7 +158,7 @@ pub fn run(
                 "another bks sweep is writing to this directory (its lock is held); wait for it to finish or choose another directory",
             ))
         }
-        Err(std::fs::TryLockError::Error(e)) => return Err(io(out, e)),
+        Err(std::fs::TryLockError::Error(e)) => return Err(at_out(e)),
     }
     let existing = check_out_dir(out, plan, shard, resume)?;
     if !existing {

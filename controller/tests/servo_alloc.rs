@@ -1,9 +1,9 @@
-//! Zero heap allocations per step of the servo plant, observer chain, ESO and noise sources
+//! Zero heap allocations per step of the servo plant, observer chain, ESO, Kalman filter and noise sources
 //! (DESIGN §4), proven with a counting global allocator.
 #![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; it only forwards to System.
 
 use bks_controller::servo::{
-    BandLimitedNoise, EncoderNoise, Eso, ObserverChain, TvgDob, TvgDobConfig, TwoMassParams,
+    BandLimitedNoise, EncoderNoise, Eso, KalmanConfig, KalmanFilter, ObserverChain, TvgDob, TvgDobConfig, TwoMassParams,
     TwoMassPlant, TwoMassState,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -49,6 +49,7 @@ fn servo_steps_do_not_allocate() {
     let mut chain = ObserverChain::new(&p, 0.55, dt).unwrap();
     let mut eso = Eso::for_plant(&p, 299.0, dt).unwrap();
     let mut dob = TvgDob::new(&p, TvgDobConfig::default(), dt).unwrap();
+    let mut kf = KalmanFilter::new(&p, KalmanConfig::default(), dt).unwrap();
     let vib = BandLimitedNoise::new(0.02, [80.0, 200.0], 1).unwrap();
     let mut enc = EncoderNoise::new(1e-4, 2).unwrap();
     let mut x = TwoMassState::default();
@@ -73,12 +74,14 @@ fn servo_steps_do_not_allocate() {
         chain.step(y, t_e);
         eso.step(y, t_e);
         dob.step(y, t_e);
+        kf.step(y, t_e);
         let c = chain.estimate();
         acc += c.load_torque
             + c.load_position
             + eso.load_torque()
             + eso.velocity()
-            + dob.load_torque();
+            + dob.load_torque()
+            + kf.state()[4];
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     ON.with(|c| c.set(false));

@@ -82,7 +82,6 @@ fn summary_matches_an_independent_recomputation() {
     for (errs, tr) in [
         (&r.summary.proposed, &r.proposed),
         (&r.summary.eso, &r.eso),
-        (&r.summary.eso_static_compliance, &r.eso_static_compliance),
         (&r.summary.tvg_dob, &r.tvg_dob),
     ] {
         check(&errs.whole, tr, 0.0, e.duration);
@@ -260,7 +259,6 @@ fn c4_c5_numbers() {
         );
         print_errors("proposed", &s.proposed);
         print_errors("ESO", &s.eso);
-        print_errors("ESO+K_s", &s.eso_static_compliance);
         print_errors("TVG-DOB", &s.tvg_dob);
     }
 }

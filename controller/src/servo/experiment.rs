@@ -39,12 +39,13 @@
 //!
 //! **Summaries** ([`RmsErrors`]): RMS of estimate − truth over the samples with t in the whole
 //! run [0, duration], the start-up interval [0, `startup_interval`] (default 0.5 s) and the
-//! disturbance window [t0, t1] = [6, 8] s. The ESO's load estimates are its rigid-body ones
-//! (θ̂_l = z₁, ω̂_l = z₂); its motor-side errors are reported too, to separate estimator quality
-//! from the missing shaft model. A third column, `eso_static_compliance`, gives the ESO the shaft
-//! stiffness the chain uses: θ̂_l = z₁ − (T̂_L + b₂z₂)/K_s (static deflection), ω̂_l = z₂, same
-//! T̂_L — so that a position advantage of the chain can be attributed to its shaft model. A
-//! fourth column, `tvg_dob`, is the labelled stand-in for \[14\] ([`super::TvgDob`]).
+//! disturbance window [t0, t1] = [6, 8] s. **Each observer is scored on what it estimates**
+//! (issue 20): the rigid-model baselines (the ESO and the labelled stand-in for \[14\],
+//! [`super::TvgDob`]) estimate the motor side and T_L only, so their load side is derived
+//! through the model by **static compliance**, θ̂_l = θ̂_m − (T̂_L + b₂ω̂_m)/K_s (the shaft
+//! deflection under the estimated load, with the stiffness the chain uses), ω̂_l = ω̂_m; their
+//! motor-side errors are reported as estimated. Further observers (the Kalman filter, retuned
+//! baselines) are evaluated offline on the recorded samples ([`super::compare`]).
 
 use super::eso::Eso;
 use super::noise::{BandLimitedNoise, EncoderNoise};
@@ -308,11 +309,9 @@ pub struct ObserverErrors {
 pub struct ErrorSummary {
     /// The proposed chain (44)–(48).
     pub proposed: ObserverErrors,
-    /// The ESO baseline.
+    /// The ESO baseline (load side by static compliance, module docs).
     pub eso: ObserverErrors,
-    /// The ESO with the static shaft deflection removed from its load angle (module docs).
-    pub eso_static_compliance: ObserverErrors,
-    /// The \[14\] stand-in (time-varying-gain DOB).
+    /// The \[14\] stand-in (time-varying-gain DOB; load side by static compliance).
     pub tvg_dob: ObserverErrors,
     /// The chain's s.
     pub s: f64,
@@ -337,18 +336,17 @@ pub struct ServoRun {
     pub truth: TruthTrace,
     /// The proposed chain's estimates.
     pub proposed: EstimateTrace,
-    /// The ESO's estimates.
+    /// The ESO's estimates (load side by static compliance, module docs).
     pub eso: EstimateTrace,
-    /// The ESO's estimates with the static shaft deflection (module docs).
-    pub eso_static_compliance: EstimateTrace,
-    /// The \[14\] stand-in's estimates.
+    /// The \[14\] stand-in's estimates (load side by static compliance).
     pub tvg_dob: EstimateTrace,
     /// RMS errors.
     pub summary: ErrorSummary,
 }
 
 impl EstimateTrace {
-    fn with_capacity(n: usize) -> Self {
+    /// Empty traces with room for `n` samples.
+    pub fn with_capacity(n: usize) -> Self {
         Self {
             motor_position: Vec::with_capacity(n),
             motor_velocity: Vec::with_capacity(n),
@@ -358,7 +356,8 @@ impl EstimateTrace {
         }
     }
 
-    fn push(&mut self, tm: f64, wm: f64, tl: f64, wl: f64, torque: f64) {
+    /// Appends one sample (θ̂_m, ω̂_m, θ̂_l, ω̂_l, T̂_L).
+    pub fn push(&mut self, tm: f64, wm: f64, tl: f64, wl: f64, torque: f64) {
         self.motor_position.push(tm);
         self.motor_velocity.push(wm);
         self.load_position.push(tl);
@@ -397,7 +396,13 @@ impl EstimateTrace {
         }
     }
 
-    fn summary(&self, truth: &TruthTrace, time: &[f64], exp: &ServoExperiment) -> ObserverErrors {
+    /// RMS errors against `truth` over the three intervals of `exp` (module docs).
+    pub fn summary(
+        &self,
+        truth: &TruthTrace,
+        time: &[f64],
+        exp: &ServoExperiment,
+    ) -> ObserverErrors {
         let [t0, t1] = exp.disturbance_window;
         ObserverErrors {
             whole: self.errors(truth, time, 0.0, exp.duration),
@@ -467,7 +472,6 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
         },
         proposed: EstimateTrace::with_capacity(cap),
         eso: EstimateTrace::with_capacity(cap),
-        eso_static_compliance: EstimateTrace::with_capacity(cap),
         tvg_dob: EstimateTrace::with_capacity(cap),
         summary: ErrorSummary::default(),
     };
@@ -522,26 +526,16 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
             c.load_velocity,
             c.load_torque,
         );
-        out.eso.push(
-            eso.position(),
-            eso.velocity(),
-            eso.position(),
-            eso.velocity(),
-            eso.load_torque(),
-        );
+        // Rigid-model baselines: load side by static compliance (module docs).
+        let compliant = |q: f64, w: f64, tl: f64| q - (tl + p.b2 * w) / p.ks;
         let (z1, z2, tl_hat) = (eso.position(), eso.velocity(), eso.load_torque());
-        let static_load = z1 - (tl_hat + p.b2 * z2) / p.ks;
-        out.eso_static_compliance
-            .push(z1, z2, static_load, z2, tl_hat);
-        let (q, w) = (dob.position(), dob.velocity());
-        out.tvg_dob.push(q, w, q, w, dob.load_torque());
+        out.eso.push(z1, z2, compliant(z1, z2, tl_hat), z2, tl_hat);
+        let (q, w, tl_dob) = (dob.position(), dob.velocity(), dob.load_torque());
+        out.tvg_dob.push(q, w, compliant(q, w, tl_dob), w, tl_dob);
     }
     out.summary = ErrorSummary {
         proposed: out.proposed.summary(&out.truth, &out.time, exp),
         eso: out.eso.summary(&out.truth, &out.time, exp),
-        eso_static_compliance: out
-            .eso_static_compliance
-            .summary(&out.truth, &out.time, exp),
         tvg_dob: out.tvg_dob.summary(&out.truth, &out.time, exp),
         s: exp.s,
         eso_bandwidth: omega_o,

@@ -9,6 +9,12 @@
 //!   current estimator with the continuous poles −ω_o mapped to z = e^{−ω_o T}: [`Eso`].
 //! * [`tvg_dob`] — a second baseline, a labelled **stand-in** for \[14\]: a time-varying-gain
 //!   disturbance observer on the rigid model: [`TvgDob`].
+//! * [`kalman`] — the optimal linear baseline (issue 20): a steady-state Kalman filter on the
+//!   two-mass model with T_L a random walk, its Riccati equation solved by [`kalman::dare`]:
+//!   [`KalmanFilter`].
+//! * [`compare`] — fair comparison (issue 20): offline replay of a recorded run, each observer
+//!   scored on what it estimates, the encoder-noise gain to T̂_L, natural frequency, and a
+//!   one-knob tuning sweep: [`ObserverSpec`], [`noise_gain`], [`tune_log`].
 //! * [`noise`] — seeded band-limited torque noise (multisine) and encoder noise.
 //! * [`experiment`] — the C4/C5 experiment: start-up from rest, a load-torque pulse, optional
 //!   vibration noise; [`run`] returns time series and RMS summaries of both observers.
@@ -19,21 +25,25 @@
 //! disturbance window). A [`ServoRun`] also records the encoder samples and torques the
 //! observers saw, so further estimators can be evaluated offline on the same data.
 //!
-//! //! All torques are **motor-referred** (N·m at the motor shaft), all angles are motor-side radians
+//! All torques are **motor-referred** (N·m at the motor shaft), all angles are motor-side radians
 //! (load angle × gear ratio), see [`TwoMassParams`]. Errors are [`ServoError`].
 
+pub mod compare;
 pub mod eso;
 pub mod experiment;
+pub mod kalman;
 pub mod noise;
 pub mod observer_chain;
 pub mod plant;
 pub mod tvg_dob;
 
+pub use compare::{match_noise_gain, noise_gain, tune_log, ObserverSpec, Tuned};
 pub use eso::Eso;
 pub use experiment::{
     pulse, run, ErrorSummary, EstimateTrace, ObserverErrors, RmsErrors, ServoExperiment, ServoRun,
     TruthTrace,
 };
+pub use kalman::{KalmanConfig, KalmanFilter};
 pub use noise::{BandLimitedNoise, EncoderNoise, NOISE_COMPONENTS};
 pub use observer_chain::{ChainEstimate, ObserverChain};
 pub use plant::{TwoMassParams, TwoMassPlant, TwoMassState};

@@ -44,7 +44,7 @@ impl SuiteConfig {
                 quick,
                 seeds: 8,
                 comparison_seeds: 1,
-                servo_seeds: 2,
+                servo_seeds: 5,
                 progress: Progress::Auto,
             }
         } else {

@@ -6,16 +6,24 @@
 //! documented defaults: stated functions (sin 10x, eˣ, sin 2πx, |x − ½|, the case-2 joint-2
 //! disturbance), n ∈ {6, 40}, a 2001-point grid, Stancu a = b = 0, the paper's parameters (BKS at
 //! n = 40: the paper's vector transported by its relative position in the positivity box), and
-//! every operator at its LP-optimal shape. Rule: per (shapes, function, n), BKS must be strictly
-//! below the best of the other operators ([`DecisionRule::DETERMINISTIC`]).
+//! every operator at its LP-optimal shape, fitted on that grid. Every row is **re-scored on a
+//! held-out grid** of [`C1_HELD_OUT_GRID`] points. Rule: per (shapes, function, n), BKS must be
+//! strictly below the best competitor ([`DecisionRule::DETERMINISTIC`]); shapes ∈ {paper,
+//! optimal, optimal vs contained (BKS* against BK, the corner of its own box, [`bks_bk_corner`])}.
+//! The rows state their number of free shape parameters (BKS: n − 1; α-, λ-, q-BK: 1; BK: 0).
+//! A comparison where both sides attain their max error at an endpoint with the same endpoint
+//! error ([`floor_binds`]: every operator here reproduces the first/last cell mean at x = 0/1
+//! whatever its shape) is **undecidable** and left out of the verdict, listed in the evidence.
 //!
-//! # C7 — the BKS correction D_k → 0
+//! # C7 — the BKS correction D_k and the rate (16)
 //! D_k(x) = BKS_n(e_k; x) − KS_n(e_k; x) (the correction the extended basis adds to the moments,
 //! the paper's (16)–(17)), k = 1..4, with exact cell integrals, for bounded λ: the families
-//! λ ≡ 0 and λ_j ≡ 1 (inside the positivity box for every n ≥ 3), n ∈ {5, 10, 20, 40, 80, 160,
-//! 320} (up to 80 with `--quick`), sup over a 501-point grid. Rule: the sup at the last n is at
-//! most half the first, and the rate p of D ~ n^−p fitted on the second half of the sequence
-//! is ≥ 1/4 (`convergence::CONVERGES_RATE`).
+//! λ ≡ 0 and λ_j ≡ 1 (inside the positivity box for every n ≥ 3), sup over a 501-point grid.
+//! Inside the box |D_k| ≤ k/(n+1) for every λ (printed next to each value), so plain "→ 0" holds
+//! by construction; the test is the **rate (16) states**: O(n⁻²) for k ≥ 2, D_1 ≡ 0. The
+//! exponent is fitted by least squares over the fixed tail [`C7_TAIL`] = {40, 80, 160, 320}
+//! (contained in both the `--quick` and the full degree lists, so both decide identically) and
+//! decided on its 95 % interval ([`c7_outcome`]).
 
 use super::Part;
 use crate::error::{Result, ValidationError};
@@ -30,13 +38,98 @@ fn oe(what: &str, e: impl std::fmt::Display) -> ValidationError {
     ValidationError::component(&format!("operators {what}"), e)
 }
 
-/// Runs the Table 1 procedure of `bks_operators::table1` and decides C1 from its rows.
+/// Points of the held-out grid on which C1 scores every row (the shapes are fitted on the
+/// 2001-point grid of `Table1Config`; 1999 and 2001 uniform points share only 0, ½ and 1).
+pub const C1_HELD_OUT_GRID: usize = 1999;
+
+/// Relative tolerance of the endpoint-floor test (the endpoint values are exact cell means; the
+/// LP's optimal errors are accurate to its 1e-9 relative gap).
+pub const C1_FLOOR_RTOL: f64 = 1e-9;
+
+/// One operator's error on a grid: the max over the grid and the larger endpoint error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridError {
+    /// max_g |L_n f(x_g) − f(x_g)|.
+    pub max_abs_error: f64,
+    /// max(|L_n f(0) − f(0)|, |L_n f(1) − f(1)|).
+    pub endpoint_error: f64,
+}
+
+/// The error of `spec` on `f` over `grid` (which must contain 0 and 1).
+pub fn grid_error(spec: &OperatorSpec, f: &t1::NamedFunction, grid: &[f64]) -> Result<GridError> {
+    let op = Operator::new(spec.clone()).map_err(|e| oe("held-out operator", e))?;
+    let p = op.prepare(&t1::Robust(f)).map_err(|e| oe("held-out prepare", e))?;
+    let err = |x: f64| -> Result<f64> {
+        Ok((p.eval(x).map_err(|e| oe("held-out eval", e))? - f.eval(x)).abs())
+    };
+    let mut max = 0.0f64;
+    for &x in grid {
+        max = max.max(err(x)?);
+    }
+    Ok(GridError {
+        max_abs_error: max,
+        endpoint_error: err(0.0)?.max(err(1.0)?),
+    })
+}
+
+/// True when a comparison cannot be decided by any shape: both operators attain their max error
+/// at an endpoint, and the endpoint errors agree (every Kantorovich-type operator here reproduces
+/// the first/last cell mean at x = 0/1 whatever its shape), within [`C1_FLOOR_RTOL`].
+pub fn floor_binds(a: GridError, b: GridError) -> bool {
+    let on = |g: GridError| g.max_abs_error <= g.endpoint_error * (1.0 + C1_FLOOR_RTOL);
+    let same = (a.endpoint_error - b.endpoint_error).abs()
+        <= C1_FLOOR_RTOL * a.endpoint_error.max(b.endpoint_error);
+    on(a) && on(b) && same
+}
+
+/// BKS's λ at the corner of its positivity box where every correction coefficient c_j, c'_j of
+/// the Bernstein-coefficient form (SPEC §1.6) vanishes, so BKS = KS (= BK at a = b = 0):
+/// λ_i = C(n−1, i) in the lower half (i + 1 ≤ m = ⌊n/2⌋), C(n−1, i + 1) above.
+pub fn bks_bk_corner(n: usize) -> Vec<f64> {
+    let c = |n: usize, k: usize| -> f64 {
+        (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+    };
+    let m = n / 2;
+    (0..n - 1)
+        .map(|i| if i < m { c(n - 1, i) } else { c(n - 1, i + 1) })
+        .collect()
+}
+
+/// Number of free shape parameters of a Table 1 operator at degree n.
+fn free_params(op: &str, n: usize) -> usize {
+    match op {
+        "bk" => 0,
+        "bks" => n - 1,
+        _ => 1,
+    }
+}
+
+/// Runs the Table 1 procedure of `bks_operators::table1` and decides C1 from its rows, scored on
+/// the held-out grid.
 fn c1(part: &mut Part) -> Result<()> {
     let cfg = t1::Table1Config::default();
     let table = t1::run_table1(&cfg).map_err(|e| oe("table1", e))?;
     let fnames: Vec<String> = cfg.functions.iter().map(|f| f.name().to_string()).collect();
+    let held = convergence::uniform_grid(C1_HELD_OUT_GRID).map_err(|e| oe("grid", e))?;
     let ops = ["bk", "q-bk", "alpha-bk", "lambda-bk", "bks"];
-    let err_of = |f: &str, n: usize, op: &str, v: t1::Variant| {
+    // Held-out errors of every row (re-evaluated from the row's parameters).
+    let mut held_err = std::collections::HashMap::new();
+    for row in &table.rows {
+        let f = cfg
+            .functions
+            .iter()
+            .find(|f| f.name() == row.function)
+            .ok_or_else(|| oe("table1", "row of an unknown function"))?;
+        let spec = spec_of(row).ok_or_else(|| oe("table1", "row without parameters"))?;
+        held_err.insert(
+            (row.function.clone(), row.n, row.operator, row.variant.name()),
+            grid_error(&spec, f, &held)?,
+        );
+    }
+    let err_of = |f: &str, n: usize, op: &'static str, v: t1::Variant| -> Option<GridError> {
+        held_err.get(&(f.to_string(), n, op, v.name())).copied()
+    };
+    let fit_of = |f: &str, n: usize, op: &str, v: t1::Variant| {
         table
             .rows_for(f, n)
             .find(|r| r.operator == op && r.variant == v)
@@ -44,19 +137,33 @@ fn c1(part: &mut Part) -> Result<()> {
     };
     let mut tab = Table::new(
         format!(
-            "Table 1 as a procedure: max |L_n f - f| on {} uniform points, Stancu a = b = 0; paper parameters, then optimal shapes (*)",
+            "Table 1 as a procedure: max |L_n f - f| on a held-out grid of {C1_HELD_OUT_GRID} uniform points (optimal shapes (*) fitted on the {}-point grid; fitted-grid value of BKS* in brackets), Stancu a = b = 0; paper parameters, then optimal shapes. Free shape parameters: BK 0, q-BK 1, alpha-BK 1, lambda-BK 1, BKS n-1 (5 at n = 6, 39 at n = 40)",
             table.grid
         ),
-        &["function", "n", "BK", "q-BK q=0.6", "alpha-BK 0.5", "lambda-BK -0.3", "BKS paper", "alpha-BK*", "lambda-BK*", "BKS*", "paper BKS"],
+        &["function", "n", "BK [0]", "q-BK q=0.6 [1]", "alpha-BK 0.5 [1]", "lambda-BK -0.3 [1]", "BKS paper [n-1]", "alpha-BK* [1]", "lambda-BK* [1]", "BKS* [n-1] (fit grid)", "endpoint floor", "paper BKS"],
     );
     let mut comps = Vec::new();
     let mut ev = Vec::new();
-    let cell = |v: Option<f64>| v.map(|x| format!("{x:.5}")).unwrap_or_else(|| "—".into());
+    let mut undecidable = Vec::new();
+    let cell = |v: Option<GridError>| {
+        v.map(|x| format!("{:.5}", x.max_abs_error))
+            .unwrap_or_else(|| "—".into())
+    };
+    fn best_other(
+        cands: Vec<(&'static str, Option<GridError>)>,
+    ) -> Option<(&'static str, GridError)> {
+        cands
+            .into_iter()
+            .filter_map(|(o, v)| v.map(|v| (o, v)))
+            .min_by(|a, b| a.1.max_abs_error.total_cmp(&b.1.max_abs_error))
+    }
     for f in &fnames {
         for &n in &cfg.ns {
             use t1::Variant::{Convergent, Optimal, Paper};
-            let paper_row: Vec<Option<f64>> =
+            let paper_row: Vec<Option<GridError>> =
                 ops.iter().map(|op| err_of(f, n, op, Paper)).collect();
+            let bks_opt = err_of(f, n, "bks", Optimal);
+            let floor = paper_row[0].map(|g| g.endpoint_error);
             tab.row(vec![
                 f.clone(),
                 n.to_string(),
@@ -67,61 +174,75 @@ fn c1(part: &mut Part) -> Result<()> {
                 cell(paper_row[4]),
                 cell(err_of(f, n, "alpha-bk", Optimal)),
                 cell(err_of(f, n, "lambda-bk", Optimal)),
-                cell(err_of(f, n, "bks", Optimal)),
-                cell(t1::paper_value("bks", n)),
+                format!(
+                    "{} ({})",
+                    cell(bks_opt),
+                    fit_of(f, n, "bks", Optimal).map_or("—".into(), |v| format!("{v:.5}"))
+                ),
+                floor.map_or("—".into(), |v| format!("{v:.5}")),
+                t1::paper_value("bks", n).map_or("—".into(), |v| format!("{v:.5}")),
             ]);
-            // Paper parameters: BKS vs the best of the other four.
-            fn best_other(cands: Vec<(&'static str, Option<f64>)>) -> Option<(&'static str, f64)> {
-                cands
-                    .into_iter()
-                    .filter_map(|(o, v)| v.map(|v| (o, v)))
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-            }
             let n_s = n.to_string();
-            if let (Some(b), Some((bo, bv))) = (
-                paper_row[4],
-                best_other((0..4).map(|i| (ops[i], paper_row[i])).collect()),
-            ) {
+            let sets: [(&str, Option<GridError>, Vec<(&'static str, Option<GridError>)>, &str); 3] = [
+                (
+                    "paper",
+                    paper_row[4],
+                    (0..4).map(|i| (ops[i], paper_row[i])).collect(),
+                    "max abs error on the held-out grid, BKS (paper parameters) vs best other operator",
+                ),
+                (
+                    "optimal",
+                    bks_opt,
+                    vec![
+                        ("bk", paper_row[0]),
+                        ("q-bk", paper_row[1]),
+                        ("q-bk q_n", err_of(f, n, "q-bk", Convergent)),
+                        ("alpha-bk*", err_of(f, n, "alpha-bk", Optimal)),
+                        ("lambda-bk*", err_of(f, n, "lambda-bk", Optimal)),
+                    ],
+                    "max abs error on the held-out grid, BKS* vs best other operator at its best shape",
+                ),
+                (
+                    "optimal vs contained",
+                    bks_opt,
+                    vec![("bk (BKS box corner)", paper_row[0])],
+                    "max abs error on the held-out grid, BKS* vs the best operator its box contains (BK, the corner where BKS = KS)",
+                ),
+            ];
+            for (shapes, cand, others, metric) in sets {
+                let (Some(b), Some((bo, bv))) = (cand, best_other(others)) else {
+                    continue;
+                };
+                if floor_binds(b, bv) {
+                    undecidable.push(format!("{shapes}/{f}/n={n} (both at the endpoint floor {:.4})", b.endpoint_error));
+                    continue;
+                }
                 comps.push(Comparison::new(
-                    &[("shapes", "paper"), ("function", f), ("n", &n_s)],
-                    "max abs error, BKS vs best other operator",
-                    &[b],
-                    &[bv],
+                    &[("shapes", shapes), ("function", f), ("n", &n_s)],
+                    metric,
+                    &[b.max_abs_error],
+                    &[bv.max_abs_error],
                     DecisionRule::DETERMINISTIC,
                 )?);
                 ev.push(format!(
-                    "{f} n={n} paper shapes: BKS {b:.4} vs {bo} {bv:.4}"
-                ));
-            }
-            // Every operator at its best shape (LP optimum; BK has none, q-BK also with q_n).
-            if let (Some(b), Some((bo, bv))) = (
-                err_of(f, n, "bks", Optimal),
-                best_other(vec![
-                    ("bk", paper_row[0]),
-                    ("q-bk", paper_row[1]),
-                    ("q-bk q_n", err_of(f, n, "q-bk", Convergent)),
-                    ("alpha-bk*", err_of(f, n, "alpha-bk", Optimal)),
-                    ("lambda-bk*", err_of(f, n, "lambda-bk", Optimal)),
-                ]),
-            ) {
-                comps.push(Comparison::new(
-                    &[("shapes", "optimal"), ("function", f), ("n", &n_s)],
-                    "max abs error, BKS* vs best other operator at its best shape",
-                    &[b],
-                    &[bv],
-                    DecisionRule::DETERMINISTIC,
-                )?);
-                ev.push(format!(
-                    "{f} n={n} optimal shapes: BKS* {b:.4} vs {bo} {bv:.4}"
+                    "{f} n={n} {shapes}: BKS {:.4} vs {bo} {:.4}",
+                    b.max_abs_error, bv.max_abs_error
                 ));
             }
         }
     }
+    let mut evidence = format!("{}.", ev.join("; "));
+    if !undecidable.is_empty() {
+        evidence.push_str(&format!(
+            " Undecidable (no shape can move the endpoint floor; left out of the verdict): {}.",
+            undecidable.join("; ")
+        ));
+    }
     part.claims.push(ClaimResult::from_comparisons(
         "C1",
         claim_text("C1"),
-        "per (shapes, function, n): BKS max error strictly below the smallest of BK, q-BK, alpha-BK, lambda-BK (1e-9 relative); 'paper' = the paper's parameters (BKS at n = 40: the paper's vector transported by its box fraction), 'optimal' = every operator at its LP-optimal shape",
-        format!("{}.", ev.join("; ")),
+        &format!("per (shapes, function, n), on a held-out grid of {C1_HELD_OUT_GRID} points: BKS max error strictly below the smallest of the competitors (1e-9 relative); 'paper' = the paper's parameters (BKS at n = 40: the paper's vector transported by its box fraction), 'optimal' = every operator at its LP-optimal shape fitted on the {}-point grid, 'optimal vs contained' = BKS* vs BK, the corner of its box; a cell where both sides attain their max at an endpoint with the same endpoint error (the cell-mean floor no shape changes) is undecidable and left out", table.grid),
+        evidence,
         comps,
     ));
     // Figure: the five operators (paper parameters) at n = 40 on the case-2 disturbance.
@@ -167,8 +288,9 @@ fn c1(part: &mut Part) -> Result<()> {
     part.sections.push(Section {
         title: "Operators: Table 1 as a procedure (C1)".into(),
         paragraphs: vec![format!(
-            "Computed by bks_operators::table1 (functions: {}). {}",
+            "Computed by bks_operators::table1 (functions: {}); every row re-scored on the held-out grid. Free shape parameters are in brackets in the header: BKS* has n - 1 against 1 for alpha-BK*/lambda-BK*, and contains BK as a corner of its box. Undecidable cells: {}. {}",
             fnames.join(", "),
+            if undecidable.is_empty() { "none".to_string() } else { undecidable.join("; ") },
             t1::CAVEAT
         )],
         tables: vec![tab],
@@ -177,7 +299,10 @@ fn c1(part: &mut Part) -> Result<()> {
     let rows_json: Vec<serde_json::Value> = table
         .rows
         .iter()
-        .map(|r| json!({"function": r.function, "operator": r.operator, "variant": r.variant.name(), "label": r.label, "n": r.n, "max_abs_error": r.max_abs_error, "paper": r.paper_max_abs_error}))
+        .map(|r| {
+            let h = err_of(&r.function, r.n, r.operator, r.variant);
+            json!({"function": r.function, "operator": r.operator, "variant": r.variant.name(), "label": r.label, "n": r.n, "free_shape_parameters": free_params(r.operator, r.n), "max_abs_error_fit_grid": r.max_abs_error, "max_abs_error_held_out": h.map(|g| g.max_abs_error), "endpoint_error": h.map(|g| g.endpoint_error), "paper": r.paper_max_abs_error})
+        })
         .collect();
     part.metrics.insert("c1_table1".into(), json!(rows_json));
     Ok(())
@@ -256,22 +381,85 @@ fn sup_correction(n: usize, lambdas: Vec<f64>, k: u32, grid: &[f64]) -> Result<f
     Ok(sup)
 }
 
-fn c7(quick: bool, part: &mut Part) -> Result<()> {
-    let ns: Vec<usize> = if quick {
-        vec![5, 10, 20, 40, 80]
+/// The degrees of C7: the fit uses only [`C7_TAIL`], which both runs contain, so `--quick` and
+/// the full run decide identically (the full run adds small n for the table only).
+fn c7_ns(quick: bool) -> Vec<usize> {
+    if quick {
+        vec![5, 40, 80, 160, 320]
     } else {
         vec![5, 10, 20, 40, 80, 160, 320]
-    };
+    }
+}
+
+/// The tail of n over which the exponent of (16) is fitted.
+pub const C7_TAIL: [usize; 4] = [40, 80, 160, 320];
+
+/// The rate (16) states for k ≥ 2: sup |D_k| = O(n⁻²).
+pub const C7_PAPER_RATE: f64 = 2.0;
+
+/// Two-sided 97.5 % Student-t quantiles for 1..=8 degrees of freedom.
+const T975: [f64; 8] = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306];
+
+/// Least-squares fit of ln e = c − p ln n over the points: (p, 95 % interval of p). Needs ≥ 3
+/// points with e > 0; errors otherwise (named `what`).
+pub fn fit_rate_ci(ns: &[usize], es: &[f64]) -> Result<(f64, f64, f64)> {
+    let m = ns.len();
+    if m < 3 || m != es.len() || m - 2 > T975.len() || es.iter().any(|e| !(*e > 0.0 && e.is_finite())) {
+        return Err(ValidationError::BadParameter {
+            name: "C7 rate fit points".into(),
+            value: m as f64,
+            allowed: "3..=10 points with finite error > 0".into(),
+        });
+    }
+    let xs: Vec<f64> = ns.iter().map(|&n| (n as f64).ln()).collect();
+    let ys: Vec<f64> = es.iter().map(|e| e.ln()).collect();
+    let mf = m as f64;
+    let mx = xs.iter().sum::<f64>() / mf;
+    let my = ys.iter().sum::<f64>() / mf;
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let slope = sxy / sxx;
+    let rss: f64 = xs
+        .iter()
+        .zip(&ys)
+        .map(|(x, y)| (y - my - slope * (x - mx)).powi(2))
+        .sum();
+    let se = (rss / (mf - 2.0) / sxx).sqrt();
+    let half = T975[m - 3] * se;
+    Ok((-slope, -slope - half, -slope + half))
+}
+
+/// The decision of C7 for one (family, k) from the rate fit (module docs):
+/// k = 1: (16) says D_1 ≡ 0, so better iff every sup is at rounding level (`zero_tol`), worse
+/// otherwise; k ≥ 2: better iff the fit's interval reaches [`C7_PAPER_RATE`] (hi ≥ 2) and is
+/// decisive (width ≤ 1), worse iff it lies below (hi < 2), no clear difference otherwise.
+pub fn c7_outcome(k: u32, sups: &[f64], zero_tol: f64, ci: (f64, f64)) -> crate::verdict::Outcome {
+    use crate::verdict::Outcome;
+    if k == 1 {
+        return if sups.iter().all(|s| *s <= zero_tol) {
+            Outcome::Better
+        } else {
+            Outcome::Worse
+        };
+    }
+    let (lo, hi) = ci;
+    if hi < C7_PAPER_RATE {
+        Outcome::Worse
+    } else if hi - lo <= 1.0 {
+        Outcome::Better
+    } else {
+        Outcome::NoClearDifference
+    }
+}
+
+fn c7(quick: bool, part: &mut Part) -> Result<()> {
+    let ns = c7_ns(quick);
     let grid = convergence::uniform_grid(501).map_err(|e| oe("grid", e))?;
     let families: [(&str, f64); 2] = [("lambda = 0", 0.0), ("lambda_j = 1", 1.0)];
-    // "→ 0": halved over the sequence and a fitted rate p >= CONVERGES_RATE (= 1/4, half the
-    // slowest rate of a convergent positive operator), as in bks_operators::convergence::study.
-    let rule = DecisionRule::new(0.5, 0.0)?;
-    let min_rate = convergence::CONVERGES_RATE;
     let mut comps = Vec::new();
     let mut ev = Vec::new();
     let mut table = Table::new(
-        "sup_x |D_k(x)| = sup |BKS_n(e_k) - KS_n(e_k)|",
+        "sup_x |D_k(x)| = sup |BKS_n(e_k) - KS_n(e_k)|, with the trivial bound k/(n+1) that holds for every lambda in the positivity box in brackets; rate p of sup |D_k| ~ n^-p fitted over n in {40, 80, 160, 320} with its 95 % interval; (16) states p = 2 (D_1 = 0)",
         &[
             &["family", "k"][..],
             &ns.iter()
@@ -280,12 +468,17 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
                 .iter()
                 .map(String::as_str)
                 .collect::<Vec<_>>()[..],
-            &["rate p"],
+            &["rate p [95 % CI]", "(16)"],
         ]
         .concat(),
     );
     let mut panels = Vec::new();
     let mut js = Vec::new();
+    let tail_idx: Vec<usize> = C7_TAIL
+        .iter()
+        .map(|t| ns.iter().position(|n| n == t))
+        .collect::<Option<_>>()
+        .ok_or_else(|| oe("C7 degrees", "tail not in the degree list"))?;
     for (fam, c) in families {
         let mut chart = LineChart::new(
             format!("log10 sup |D_k|, {fam}"),
@@ -297,30 +490,55 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
                 .iter()
                 .map(|&n| sup_correction(n, vec![c; n - 1], k, &grid))
                 .collect::<Result<_>>()?;
-            let h = (ns.len() / 2).min(ns.len() - 2);
-            let rate = convergence::fitted_rate(&ns[h..], &sups[h..]);
-            let comp = Comparison::new(
-                &[("family", fam), ("k", &k.to_string())],
-                &format!("sup |D_k| at n = {} vs n = {}", ns[ns.len() - 1], ns[0]),
-                &[sups[sups.len() - 1]],
-                &[sups[0]],
-                rule,
-            )?;
-            let mut comp = comp;
-            if rate < min_rate && comp.result.outcome == crate::verdict::Outcome::Better {
-                comp.result.outcome = crate::verdict::Outcome::NoClearDifference;
-            }
+            let tail: Vec<f64> = tail_idx.iter().map(|&i| sups[i]).collect();
+            // D is a difference of two O(1) sums of n + 1 terms: rounding ≤ 8 (n + 1) eps.
+            let zero_tol = 8.0 * (C7_TAIL[C7_TAIL.len() - 1] + 1) as f64 * f64::EPSILON;
+            let fit = if tail.iter().all(|v| *v > zero_tol) {
+                Some(fit_rate_ci(&C7_TAIL, &tail)?)
+            } else {
+                None
+            };
+            let (p, lo, hi) = fit.unwrap_or((f64::INFINITY, f64::INFINITY, f64::INFINITY));
+            let outcome = c7_outcome(k, &tail, zero_tol, (lo, hi));
+            let last = ns.len() - 1;
+            let bound = k as f64 / (ns[last] + 1) as f64;
+            comps.push(Comparison {
+                factors: vec![("family".into(), fam.into()), ("k".into(), k.to_string())],
+                metric: format!("rate (16): fitted exponent p of sup |D_k| over n in {C7_TAIL:?} (median_improvement = p, improvement_low/high = its 95 % interval; candidate = sup |D_k| at n = {}, baseline = k/(n+1))", ns[last]),
+                result: crate::verdict::PairedComparison {
+                    outcome,
+                    n: C7_TAIL.len(),
+                    candidate_median: sups[last],
+                    baseline_median: bound,
+                    median_improvement: if p.is_finite() { p } else { 0.0 },
+                    improvement_low: if lo.is_finite() { lo } else { 0.0 },
+                    improvement_high: if hi.is_finite() { hi } else { 0.0 },
+                    candidate_ahead: usize::from(sups[last] < bound),
+                },
+            });
+            let rate_txt = match fit {
+                Some((p, lo, hi)) => format!("{p:.3} [{lo:.3}, {hi:.3}]"),
+                None => "- (at rounding level)".into(),
+            };
+            let verdict_txt = match outcome {
+                crate::verdict::Outcome::Better => "consistent",
+                crate::verdict::Outcome::Worse => "fails",
+                crate::verdict::Outcome::NoClearDifference => "undecided",
+            };
             ev.push(format!(
-                "{fam}, k={k}: {:.2e} -> {:.2e} (p = {rate:.2})",
-                sups[0],
-                sups[sups.len() - 1]
+                "{fam}, k={k}: sup |D| {:.2e} at n={} (bound {:.2e}), p = {rate_txt}: (16) {verdict_txt}",
+                sups[last], ns[last], bound
             ));
-            comps.push(comp);
             let mut row = vec![fam.to_string(), k.to_string()];
-            row.extend(sups.iter().map(|v| format!("{v:.3e}")));
-            row.push(format!("{rate:.3}"));
+            row.extend(
+                sups.iter()
+                    .zip(&ns)
+                    .map(|(v, &n)| format!("{v:.3e} ({:.2e})", k as f64 / (n + 1) as f64)),
+            );
+            row.push(rate_txt);
+            row.push(verdict_txt.into());
             table.row(row);
-            js.push(json!({"family": fam, "k": k, "n": ns, "sup_abs_d": sups, "rate": rate}));
+            js.push(json!({"family": fam, "k": k, "n": ns, "sup_abs_d": sups, "trivial_bound": ns.iter().map(|&n| k as f64 / (n + 1) as f64).collect::<Vec<_>>(), "rate": fit.map(|f| f.0), "rate_ci": fit.map(|f| [f.1, f.2])}));
             chart = chart.with(Series::new(
                 format!("k = {k}"),
                 ns.iter().map(|&n| (n as f64).log10()).collect(),
@@ -333,10 +551,7 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
         "C7",
         claim_text("C7"),
         &format!(
-            "D_k = BKS_n(e_k) - KS_n(e_k), bounded lambda families; holds per (family, k) if sup |D_k| at n = {} is at most half its value at n = {} and the rate p of D ~ n^-p fitted on the second half of the sequence is >= {}",
-            ns[ns.len() - 1],
-            ns[0],
-            min_rate
+            "the rate (16) states, per (family, k): k = 1 holds iff sup |D_1| is at rounding level; k >= 2 holds iff the 95 % interval of the exponent p of sup |D_k| ~ n^-p, least-squares over n in {C7_TAIL:?} (t quantile, df = 2), reaches p = 2 and is at most 1 wide, fails iff it lies below 2. Inside the positivity box |D_k| <= k/(n+1) for every lambda, so plain '-> 0' holds by construction and is not the test. Same n-tail in --quick and the full run."
         ),
         format!("{}.", ev.join("; ")),
         comps,
@@ -349,7 +564,7 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
     });
     part.sections.push(Section {
         title: "Operators: the moment correction D_k (C7)".into(),
-        paragraphs: vec!["D_k(x) = BKS_n(e_k; x) - KS_n(e_k; x) with exact cell integrals, on 501 points, Stancu a = b = 0.".into()],
+        paragraphs: vec!["D_k(x) = BKS_n(e_k; x) - KS_n(e_k; x) with exact cell integrals, on 501 points, Stancu a = b = 0. The trivial bound k/(n+1) is printed next to each value: '-> 0' alone is implied by positivity, so the verdict tests the rate the paper states in (16).".into()],
         tables: vec![table],
         figures: vec![name.into()],
     });
@@ -380,5 +595,99 @@ mod tests {
             assert_ne!(c.verdict_kind, "not_measured", "{}", c.id);
             assert!(!c.comparisons.is_empty());
         }
+    }
+
+    fn lam(n: usize, shape_lambda: f64) -> OperatorSpec {
+        OperatorSpec::LambdaBk {
+            n,
+            shape_lambda,
+            stancu_a: 0.0,
+            stancu_b: 0.0,
+        }
+    }
+
+    #[test]
+    fn c1_floor_detection_binds_for_exp_and_not_for_sin() {
+        let grid = convergence::uniform_grid(C1_HELD_OUT_GRID).unwrap();
+        // e^x is convex and increasing: every operator's largest error is at x = 1, where each
+        // reproduces the last cell mean (n + 1)∫ e^x over [n/(n+1), 1] whatever its shape.
+        let exp = t1::NamedFunction::new("exp", f64::exp);
+        let a = grid_error(&OperatorSpec::Bk { n: 6 }, &exp, &grid).unwrap();
+        let b = grid_error(&lam(6, -0.3), &exp, &grid).unwrap();
+        let mean = 7.0 * (1f64.exp() - (6.0f64 / 7.0).exp());
+        assert!((a.endpoint_error - (1f64.exp() - mean)).abs() < 1e-12, "{a:?}");
+        assert!(floor_binds(a, b), "{a:?} {b:?}");
+        // sin 10x oscillates: the interior error dominates, the floor does not bind.
+        let sin = t1::NamedFunction::new("sin10", |x: f64| (10.0 * x).sin());
+        let a = grid_error(&OperatorSpec::Bk { n: 6 }, &sin, &grid).unwrap();
+        let b = grid_error(&lam(6, -0.3), &sin, &grid).unwrap();
+        assert!(a.max_abs_error > 1.1 * a.endpoint_error, "{a:?}");
+        assert!(!floor_binds(a, b));
+        // Same max, different endpoint errors: not the shared floor.
+        let c = GridError { max_abs_error: 1.0, endpoint_error: 1.0 };
+        let d = GridError { max_abs_error: 0.5, endpoint_error: 0.5 };
+        assert!(!floor_binds(c, d) && floor_binds(c, c));
+    }
+
+    #[test]
+    fn bks_at_its_box_corner_is_bk() {
+        let f = t1::NamedFunction::new("sin10", |x: f64| (10.0 * x).sin());
+        for n in [5usize, 6, 7, 40] {
+            let bk = Operator::new(OperatorSpec::Bk { n }).unwrap().prepare(&t1::Robust(&f)).unwrap();
+            let bks = Operator::new(OperatorSpec::Bks {
+                n,
+                lambdas: bks_bk_corner(n),
+                stancu_a: 0.0,
+                stancu_b: 0.0,
+            })
+            .unwrap()
+            .prepare(&t1::Robust(&f))
+            .unwrap();
+            for i in 0..=50 {
+                let x = i as f64 / 50.0;
+                let (u, v) = (bk.eval(x).unwrap(), bks.eval(x).unwrap());
+                assert!((u - v).abs() < 1e-12, "n={n} x={x}: {u} vs {v}");
+            }
+        }
+    }
+
+    #[test]
+    fn c7_quick_and_full_agree() {
+        let (mut q, mut f) = (Part::default(), Part::default());
+        c7(true, &mut q).unwrap();
+        c7(false, &mut f).unwrap();
+        let outs = |p: &Part| -> Vec<_> {
+            p.claims[0].comparisons.iter().map(|c| (c.label(), c.result.outcome)).collect()
+        };
+        assert_eq!(outs(&q), outs(&f));
+        assert_eq!(q.claims[0].verdict, f.claims[0].verdict);
+    }
+
+    #[test]
+    fn c7_rate_fit_recovers_a_known_exponent_and_its_interval() {
+        // Exact power law: p = 2 with a zero-width interval.
+        let ns = C7_TAIL;
+        let e: Vec<f64> = ns.iter().map(|&n| 3.0 / (n as f64).powi(2)).collect();
+        let (p, lo, hi) = fit_rate_ci(&ns, &e).unwrap();
+        assert!((p - 2.0).abs() < 1e-12 && (hi - lo) < 1e-9, "{p} {lo} {hi}");
+        assert_eq!(c7_outcome(2, &e, 1e-13, (lo, hi)), crate::verdict::Outcome::Better);
+        // p = 1 (the trivial bound's rate): fails (16).
+        let e1: Vec<f64> = ns.iter().map(|&n| 1.0 / (n as f64 + 1.0)).collect();
+        let (p, lo, hi) = fit_rate_ci(&ns, &e1).unwrap();
+        assert!((p - 1.0).abs() < 0.02 && hi < 2.0, "{p} {lo} {hi}");
+        assert_eq!(c7_outcome(2, &e1, 1e-13, (lo, hi)), crate::verdict::Outcome::Worse);
+        // A noisy sequence (alternating ±40 %) around n^-2: interval wide, undecided.
+        let e2: Vec<f64> = ns
+            .iter()
+            .enumerate()
+            .map(|(i, &n)| (1.0 + if i % 2 == 0 { 0.4 } else { -0.4 }) / (n as f64).powi(2))
+            .collect();
+        let (_, lo, hi) = fit_rate_ci(&ns, &e2).unwrap();
+        assert!(hi - lo > 1.0, "{lo} {hi}");
+        // k = 1: zero at rounding level holds, anything larger fails.
+        assert_eq!(c7_outcome(1, &[1e-16; 4], 1e-13, (0.0, 0.0)), crate::verdict::Outcome::Better);
+        assert_eq!(c7_outcome(1, &[1e-3; 4], 1e-13, (0.0, 0.0)), crate::verdict::Outcome::Worse);
+        assert!(fit_rate_ci(&ns[..2], &e[..2]).is_err());
+        assert!(fit_rate_ci(&ns, &[0.0, 1.0, 1.0, 1.0]).is_err());
     }
 }

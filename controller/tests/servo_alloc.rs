@@ -3,8 +3,8 @@
 #![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition; it only forwards to System.
 
 use bks_controller::servo::{
-    BandLimitedNoise, EncoderNoise, Eso, KalmanConfig, KalmanFilter, ObserverChain, TvgDob, TvgDobConfig, TwoMassParams,
-    TwoMassPlant, TwoMassState,
+    BandLimitedNoise, EncoderNoise, Eso, KalmanConfig, KalmanFilter, ObserverChain, TvgDob,
+    TvgDobConfig, TwoMassParams, TwoMassPlant, TwoMassState,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -9,7 +9,10 @@ use bks_controller::servo::{
 #[test]
 fn tuning_sweep_finds_a_known_interior_optimum() {
     // cost = (ln x − ln 37)² + 1, minimum at 37, between the grid points of [1, 1000] (13 pts).
-    let t = tune_log(1.0, 1000.0, 13, 60, |x| Ok((x.ln() - 37f64.ln()).powi(2) + 1.0)).unwrap();
+    let t = tune_log(1.0, 1000.0, 13, 60, |x| {
+        Ok((x.ln() - 37f64.ln()).powi(2) + 1.0)
+    })
+    .unwrap();
     // Golden section in ln x: the bracket shrinks to 2·(ln 1000/12)·0.618⁶⁰ ≈ 4e-13; the
     // minimiser of a parabola is found to ~√eps in ln x (flat bottom): 1e-7 relative.
     assert!((t.knob / 37.0 - 1.0).abs() < 1e-7, "{t:?}");
@@ -22,17 +25,18 @@ fn tuning_sweep_finds_a_known_interior_optimum() {
 
 #[test]
 fn tuning_sweep_flags_an_optimum_at_the_edge_and_ignores_nan() {
-    let t = tune_log(2.0, 50.0, 9, 30, |x| Ok(x)).unwrap();
+    let t = tune_log(2.0, 50.0, 9, 30, Ok).unwrap();
     assert!(t.at_edge, "{t:?}");
-    assert!((t.knob - 2.0).abs() < 1e-6 * 2.0 || t.knob >= 2.0, "{t:?}");
+    // Golden section toward the lower end: bracket ln(25)/8 · 0.618³⁰ ≈ 2.3e-7 in ln x.
+    assert!(t.knob >= 2.0 && t.knob / 2.0 - 1.0 < 1e-6, "{t:?}");
     // NaN costs count as +∞: the minimum is the one finite point region.
     let t = tune_log(1.0, 100.0, 11, 30, |x| {
         Ok(if x < 20.0 { f64::NAN } else { x })
     })
     .unwrap();
     assert!(t.knob >= 20.0 && t.knob < 30.0, "{t:?}");
-    assert!(tune_log(0.0, 1.0, 5, 1, |x| Ok(x)).is_err());
-    assert!(tune_log(1.0, 2.0, 2, 1, |x| Ok(x)).is_err());
+    assert!(tune_log(0.0, 1.0, 5, 1, Ok).is_err());
+    assert!(tune_log(1.0, 2.0, 2, 1, Ok).is_err());
     let e = tune_log(1.0, 2.0, 5, 1, |_| Err(ServoError::Diverged { t: 1.0 })).unwrap_err();
     assert_eq!(e, ServoError::Diverged { t: 1.0 });
 }
@@ -85,12 +89,18 @@ fn replay_reproduces_the_online_estimates() {
         ..ServoExperiment::default()
     };
     let r = run(&e).unwrap();
-    let chain = ObserverSpec::Chain { s: e.s }.replay(&r, &e.plant, e.dt).unwrap();
+    let chain = ObserverSpec::Chain { s: e.s }
+        .replay(&r, &e.plant, e.dt)
+        .unwrap();
     assert_eq!(chain, r.proposed);
     let w = e.eso_bandwidth_used().unwrap();
-    let eso = ObserverSpec::Eso { bandwidth: w }.replay(&r, &e.plant, e.dt).unwrap();
+    let eso = ObserverSpec::Eso { bandwidth: w }
+        .replay(&r, &e.plant, e.dt)
+        .unwrap();
     assert_eq!(eso, r.eso);
-    let dob = ObserverSpec::TvgDob(e.tvg_dob).replay(&r, &e.plant, e.dt).unwrap();
+    let dob = ObserverSpec::TvgDob(e.tvg_dob)
+        .replay(&r, &e.plant, e.dt)
+        .unwrap();
     assert_eq!(dob, r.tvg_dob);
 }
 
@@ -119,15 +129,37 @@ fn noise_gain_is_monotone_and_matching_reproduces_the_target() {
         let chain = target;
         // 60 bisections in ln knob over ≤ 32 nepers: knob to 3e-17 relative; the gain is
         // smooth in the knob, so the residual is rounding of the impulse sums: 1e-9.
-        assert!((got / chain - 1.0).abs() < 1e-9, "{spec:?}: {got} vs {chain}");
+        assert!(
+            (got / chain - 1.0).abs() < 1e-9,
+            "{spec:?}: {got} vs {chain}"
+        );
     }
     // A target outside the range is refused, naming the target.
-    let e = match_noise_gain(&ObserverSpec::Eso { bandwidth: 1.0 }, &p, dt, chain, 1.0, 2.0)
-        .unwrap_err();
-    assert!(matches!(e, ServoError::InvalidParameter { what: "noise-gain target", .. }));
+    let e = match_noise_gain(
+        &ObserverSpec::Eso { bandwidth: 1.0 },
+        &p,
+        dt,
+        chain,
+        1.0,
+        2.0,
+    )
+    .unwrap_err();
+    assert!(matches!(
+        e,
+        ServoError::InvalidParameter {
+            what: "noise-gain target",
+            ..
+        }
+    ));
     let tvg = ObserverSpec::TvgDob(TvgDobConfig::default());
     let e = match_noise_gain(&tvg, &p, dt, chain, 1.0, 1e6).unwrap_err();
-    assert!(matches!(e, ServoError::InvalidParameter { what: "noise-gain target", .. }));
+    assert!(matches!(
+        e,
+        ServoError::InvalidParameter {
+            what: "noise-gain target",
+            ..
+        }
+    ));
 }
 
 #[test]
@@ -140,10 +172,49 @@ fn print_noise_gains() {
         ObserverSpec::TvgDob(TvgDobConfig::default()),
         ObserverSpec::Kalman(KalmanConfig::default()),
     ] {
-        for v in [1e-6, 1e-3, 0.05, 0.5, 0.98, 1.0, 10.0, 100.0, 1e3, 1e4, 1e6, 1e8] {
+        for v in [
+            1e-6, 1e-3, 0.05, 0.5, 0.98, 1.0, 10.0, 100.0, 1e3, 1e4, 1e6, 1e8,
+        ] {
             if let Ok(g) = noise_gain(&spec.with_knob(v), &p, 1e-3) {
                 println!("{} {v:e} {g:e}", spec.name());
             }
         }
+    }
+}
+
+#[test]
+#[ignore]
+fn print_kalman_sweep() {
+    let e = ServoExperiment {
+        duration: 4.0,
+        disturbance_window: [2.0, 3.0],
+        static_load_torque: 0.1,
+        ..ServoExperiment::default()
+    };
+    let r = run(&e).unwrap();
+    for q in [1e-2, 1e0, 1e2, 1e4, 1e6, 1e8] {
+        let o = ObserverSpec::Kalman(KalmanConfig {
+            load_torque_intensity: q,
+            measurement_variance: 1e-8,
+        })
+        .errors(&r, &e)
+        .unwrap();
+        println!(
+            "kalman q={q:e} start {:.3e} window {:.3e} whole {:.3e} wl {:.3e}",
+            o.startup.load_torque,
+            o.disturbance_window.load_torque,
+            o.whole.load_torque,
+            o.disturbance_window.load_velocity
+        );
+    }
+    for w in [300.0, 600.0, 1500.0, 5000.0, 2e4, 1e5] {
+        let o = ObserverSpec::Eso { bandwidth: w }.errors(&r, &e).unwrap();
+        println!(
+            "eso w={w:e} start {:.3e} window {:.3e} whole {:.3e} wl {:.3e}",
+            o.startup.load_torque,
+            o.disturbance_window.load_torque,
+            o.whole.load_torque,
+            o.disturbance_window.load_velocity
+        );
     }
 }

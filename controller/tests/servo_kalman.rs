@@ -152,7 +152,11 @@ fn kalman_tracks_a_static_load_and_the_pulse() {
     let tr = spec.replay(&r, &e.plant, e.dt).unwrap();
     // After the start-up the estimate has converged onto T_L0 = 0.1 N·m (before the pulse).
     let i = r.time.iter().position(|&t| t >= 0.5).unwrap();
-    assert!((tr.load_torque[i] - 0.1).abs() < 1e-3, "{}", tr.load_torque[i]);
+    assert!(
+        (tr.load_torque[i] - 0.1).abs() < 1e-3,
+        "{}",
+        tr.load_torque[i]
+    );
     let errs = spec.errors(&r, &e).unwrap();
     assert!(errs.disturbance_window.load_torque < 0.03, "{errs:?}");
 }
@@ -160,7 +164,12 @@ fn kalman_tracks_a_static_load_and_the_pulse() {
 #[test]
 fn bad_settings_are_refused() {
     let pm = TwoMassParams::harmonic_drive();
-    for (q, r) in [(0.0, 1e-8), (f64::NAN, 1e-8), (1.0, -1.0), (1.0, f64::INFINITY)] {
+    for (q, r) in [
+        (0.0, 1e-8),
+        (f64::NAN, 1e-8),
+        (1.0, -1.0),
+        (1.0, f64::INFINITY),
+    ] {
         let e = KalmanFilter::new(
             &pm,
             KalmanConfig {

@@ -209,7 +209,11 @@ impl ObserverSpec {
     /// Replay and RMS errors over the intervals of `exp` ([`EstimateTrace::summary`]).
     ///
     /// Errors: as [`ObserverSpec::replay`].
-    pub fn errors(&self, run: &ServoRun, exp: &ServoExperiment) -> Result<ObserverErrors, ServoError> {
+    pub fn errors(
+        &self,
+        run: &ServoRun,
+        exp: &ServoExperiment,
+    ) -> Result<ObserverErrors, ServoError> {
         Ok(self
             .replay(run, &exp.plant, exp.dt)?
             .summary(&run.truth, &run.time, exp))
@@ -257,7 +261,8 @@ pub fn match_noise_gain(
     let g = |v: f64| noise_gain(&spec.with_knob(v), p, dt);
     let (glo, ghi) = (g(lo)?, g(hi)?);
     let increasing = ghi > glo;
-    if !((glo - target) * (ghi - target) <= 0.0) {
+    let bracketed = (glo - target) * (ghi - target) <= 0.0;
+    if !bracketed {
         return Err(ServoError::InvalidParameter {
             what: "noise-gain target",
             value: target,

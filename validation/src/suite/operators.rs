@@ -8,7 +8,7 @@
 //! n = 40: the paper's vector transported by its relative position in the positivity box), and
 //! every operator at its LP-optimal shape, fitted on that grid. Every row is **re-scored on a
 //! held-out grid** of [`C1_HELD_OUT_GRID`] points. Rule: per (shapes, function, n), BKS must be
-//! strictly below the best competitor ([`DecisionRule::DETERMINISTIC`]); shapes ∈ {paper,
+//! below the best competitor by more than [`C1_FLOOR_RTOL`] relative (the LP's tolerance); shapes ∈ {paper,
 //! optimal, optimal vs contained (BKS* against BK, the corner of its own box, [`bks_bk_corner`])}.
 //! The rows state their number of free shape parameters (BKS: n − 1; α-, λ-, q-BK: 1; BK: 0).
 //! A comparison where both sides attain their max error at an endpoint with the same endpoint
@@ -42,9 +42,12 @@ fn oe(what: &str, e: impl std::fmt::Display) -> ValidationError {
 /// 2001-point grid of `Table1Config`; 1999 and 2001 uniform points share only 0, ½ and 1).
 pub const C1_HELD_OUT_GRID: usize = 1999;
 
-/// Relative tolerance of the endpoint-floor test (the endpoint values are exact cell means; the
-/// LP's optimal errors are accurate to its 1e-9 relative gap).
-pub const C1_FLOOR_RTOL: f64 = 1e-9;
+/// Relative tolerance of C1's ties (the endpoint-floor test and the decision margin): the LP's
+/// optimal shapes are solved to an absolute and relative duality gap of 1e-9
+/// (`bks_operators::optimize::DEFAULT_TOLERANCE`); over the smallest error in the table (≈ 0.03)
+/// the absolute 1e-9 is 3.3e-8 relative, ×3 for the re-scoring on the held-out grid: 1e-7.
+/// Differences below it are solver noise, not a ranking.
+pub const C1_FLOOR_RTOL: f64 = 1e-7;
 
 /// One operator's error on a grid: the max over the grid and the larger endpoint error.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,7 +61,9 @@ pub struct GridError {
 /// The error of `spec` on `f` over `grid` (which must contain 0 and 1).
 pub fn grid_error(spec: &OperatorSpec, f: &t1::NamedFunction, grid: &[f64]) -> Result<GridError> {
     let op = Operator::new(spec.clone()).map_err(|e| oe("held-out operator", e))?;
-    let p = op.prepare(&t1::Robust(f)).map_err(|e| oe("held-out prepare", e))?;
+    let p = op
+        .prepare(&t1::Robust(f))
+        .map_err(|e| oe("held-out prepare", e))?;
     let err = |x: f64| -> Result<f64> {
         Ok((p.eval(x).map_err(|e| oe("held-out eval", e))? - f.eval(x)).abs())
     };
@@ -95,6 +100,14 @@ pub fn bks_bk_corner(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// One C1 comparison set: shapes label, BKS's error, the competitors, the metric text.
+type C1Set<'a> = (
+    &'a str,
+    Option<GridError>,
+    Vec<(&'static str, Option<GridError>)>,
+    &'a str,
+);
+
 /// Number of free shape parameters of a Table 1 operator at degree n.
 fn free_params(op: &str, n: usize) -> usize {
     match op {
@@ -122,7 +135,12 @@ fn c1(part: &mut Part) -> Result<()> {
             .ok_or_else(|| oe("table1", "row of an unknown function"))?;
         let spec = spec_of(row).ok_or_else(|| oe("table1", "row without parameters"))?;
         held_err.insert(
-            (row.function.clone(), row.n, row.operator, row.variant.name()),
+            (
+                row.function.clone(),
+                row.n,
+                row.operator,
+                row.variant.name(),
+            ),
             grid_error(&spec, f, &held)?,
         );
     }
@@ -183,7 +201,7 @@ fn c1(part: &mut Part) -> Result<()> {
                 t1::paper_value("bks", n).map_or("—".into(), |v| format!("{v:.5}")),
             ]);
             let n_s = n.to_string();
-            let sets: [(&str, Option<GridError>, Vec<(&'static str, Option<GridError>)>, &str); 3] = [
+            let sets: [C1Set; 3] = [
                 (
                     "paper",
                     paper_row[4],
@@ -214,7 +232,10 @@ fn c1(part: &mut Part) -> Result<()> {
                     continue;
                 };
                 if floor_binds(b, bv) {
-                    undecidable.push(format!("{shapes}/{f}/n={n} (both at the endpoint floor {:.4})", b.endpoint_error));
+                    undecidable.push(format!(
+                        "{shapes}/{f}/n={n} (both at the endpoint floor {:.4})",
+                        b.endpoint_error
+                    ));
                     continue;
                 }
                 comps.push(Comparison::new(
@@ -222,7 +243,7 @@ fn c1(part: &mut Part) -> Result<()> {
                     metric,
                     &[b.max_abs_error],
                     &[bv.max_abs_error],
-                    DecisionRule::DETERMINISTIC,
+                    DecisionRule::new(C1_FLOOR_RTOL, 0.0)?,
                 )?);
                 ev.push(format!(
                     "{f} n={n} {shapes}: BKS {:.4} vs {bo} {:.4}",
@@ -241,7 +262,7 @@ fn c1(part: &mut Part) -> Result<()> {
     part.claims.push(ClaimResult::from_comparisons(
         "C1",
         claim_text("C1"),
-        &format!("per (shapes, function, n), on a held-out grid of {C1_HELD_OUT_GRID} points: BKS max error strictly below the smallest of the competitors (1e-9 relative); 'paper' = the paper's parameters (BKS at n = 40: the paper's vector transported by its box fraction), 'optimal' = every operator at its LP-optimal shape fitted on the {}-point grid, 'optimal vs contained' = BKS* vs BK, the corner of its box; a cell where both sides attain their max at an endpoint with the same endpoint error (the cell-mean floor no shape changes) is undecidable and left out", table.grid),
+        &format!("per (shapes, function, n), on a held-out grid of {C1_HELD_OUT_GRID} points: BKS max error below the smallest of the competitors by more than 1e-7 relative (the LP's solver tolerance, C1_FLOOR_RTOL); 'paper' = the paper's parameters (BKS at n = 40: the paper's vector transported by its box fraction), 'optimal' = every operator at its LP-optimal shape fitted on the {}-point grid, 'optimal vs contained' = BKS* vs BK, the corner of its box; a cell where both sides attain their max at an endpoint with the same endpoint error (the cell-mean floor no shape changes) is undecidable and left out", table.grid),
         evidence,
         comps,
     ));
@@ -404,7 +425,11 @@ const T975: [f64; 8] = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306]
 /// points with e > 0; errors otherwise (named `what`).
 pub fn fit_rate_ci(ns: &[usize], es: &[f64]) -> Result<(f64, f64, f64)> {
     let m = ns.len();
-    if m < 3 || m != es.len() || m - 2 > T975.len() || es.iter().any(|e| !(*e > 0.0 && e.is_finite())) {
+    if m < 3
+        || m != es.len()
+        || m - 2 > T975.len()
+        || es.iter().any(|e| !(*e > 0.0 && e.is_finite()))
+    {
         return Err(ValidationError::BadParameter {
             name: "C7 rate fit points".into(),
             value: m as f64,
@@ -615,7 +640,10 @@ mod tests {
         let a = grid_error(&OperatorSpec::Bk { n: 6 }, &exp, &grid).unwrap();
         let b = grid_error(&lam(6, -0.3), &exp, &grid).unwrap();
         let mean = 7.0 * (1f64.exp() - (6.0f64 / 7.0).exp());
-        assert!((a.endpoint_error - (1f64.exp() - mean)).abs() < 1e-12, "{a:?}");
+        assert!(
+            (a.endpoint_error - (1f64.exp() - mean)).abs() < 1e-12,
+            "{a:?}"
+        );
         assert!(floor_binds(a, b), "{a:?} {b:?}");
         // sin 10x oscillates: the interior error dominates, the floor does not bind.
         let sin = t1::NamedFunction::new("sin10", |x: f64| (10.0 * x).sin());
@@ -624,8 +652,14 @@ mod tests {
         assert!(a.max_abs_error > 1.1 * a.endpoint_error, "{a:?}");
         assert!(!floor_binds(a, b));
         // Same max, different endpoint errors: not the shared floor.
-        let c = GridError { max_abs_error: 1.0, endpoint_error: 1.0 };
-        let d = GridError { max_abs_error: 0.5, endpoint_error: 0.5 };
+        let c = GridError {
+            max_abs_error: 1.0,
+            endpoint_error: 1.0,
+        };
+        let d = GridError {
+            max_abs_error: 0.5,
+            endpoint_error: 0.5,
+        };
         assert!(!floor_binds(c, d) && floor_binds(c, c));
     }
 
@@ -633,7 +667,10 @@ mod tests {
     fn bks_at_its_box_corner_is_bk() {
         let f = t1::NamedFunction::new("sin10", |x: f64| (10.0 * x).sin());
         for n in [5usize, 6, 7, 40] {
-            let bk = Operator::new(OperatorSpec::Bk { n }).unwrap().prepare(&t1::Robust(&f)).unwrap();
+            let bk = Operator::new(OperatorSpec::Bk { n })
+                .unwrap()
+                .prepare(&t1::Robust(&f))
+                .unwrap();
             let bks = Operator::new(OperatorSpec::Bks {
                 n,
                 lambdas: bks_bk_corner(n),
@@ -657,7 +694,11 @@ mod tests {
         c7(true, &mut q).unwrap();
         c7(false, &mut f).unwrap();
         let outs = |p: &Part| -> Vec<_> {
-            p.claims[0].comparisons.iter().map(|c| (c.label(), c.result.outcome)).collect()
+            p.claims[0]
+                .comparisons
+                .iter()
+                .map(|c| (c.label(), c.result.outcome))
+                .collect()
         };
         assert_eq!(outs(&q), outs(&f));
         assert_eq!(q.claims[0].verdict, f.claims[0].verdict);
@@ -670,12 +711,18 @@ mod tests {
         let e: Vec<f64> = ns.iter().map(|&n| 3.0 / (n as f64).powi(2)).collect();
         let (p, lo, hi) = fit_rate_ci(&ns, &e).unwrap();
         assert!((p - 2.0).abs() < 1e-12 && (hi - lo) < 1e-9, "{p} {lo} {hi}");
-        assert_eq!(c7_outcome(2, &e, 1e-13, (lo, hi)), crate::verdict::Outcome::Better);
+        assert_eq!(
+            c7_outcome(2, &e, 1e-13, (lo, hi)),
+            crate::verdict::Outcome::Better
+        );
         // p = 1 (the trivial bound's rate): fails (16).
         let e1: Vec<f64> = ns.iter().map(|&n| 1.0 / (n as f64 + 1.0)).collect();
         let (p, lo, hi) = fit_rate_ci(&ns, &e1).unwrap();
         assert!((p - 1.0).abs() < 0.02 && hi < 2.0, "{p} {lo} {hi}");
-        assert_eq!(c7_outcome(2, &e1, 1e-13, (lo, hi)), crate::verdict::Outcome::Worse);
+        assert_eq!(
+            c7_outcome(2, &e1, 1e-13, (lo, hi)),
+            crate::verdict::Outcome::Worse
+        );
         // A noisy sequence (alternating ±40 %) around n^-2: interval wide, undecided.
         let e2: Vec<f64> = ns
             .iter()
@@ -685,8 +732,14 @@ mod tests {
         let (_, lo, hi) = fit_rate_ci(&ns, &e2).unwrap();
         assert!(hi - lo > 1.0, "{lo} {hi}");
         // k = 1: zero at rounding level holds, anything larger fails.
-        assert_eq!(c7_outcome(1, &[1e-16; 4], 1e-13, (0.0, 0.0)), crate::verdict::Outcome::Better);
-        assert_eq!(c7_outcome(1, &[1e-3; 4], 1e-13, (0.0, 0.0)), crate::verdict::Outcome::Worse);
+        assert_eq!(
+            c7_outcome(1, &[1e-16; 4], 1e-13, (0.0, 0.0)),
+            crate::verdict::Outcome::Better
+        );
+        assert_eq!(
+            c7_outcome(1, &[1e-3; 4], 1e-13, (0.0, 0.0)),
+            crate::verdict::Outcome::Worse
+        );
         assert!(fit_rate_ci(&ns[..2], &e[..2]).is_err());
         assert!(fit_rate_ci(&ns, &[0.0, 1.0, 1.0, 1.0]).is_err());
     }

@@ -114,8 +114,9 @@ fn knob_range(spec: &ObserverSpec) -> (f64, f64) {
     match spec {
         ObserverSpec::Chain { .. } => (0.05, 0.98),
         ObserverSpec::Kalman(_) => (1e-6, 1e8),
-        ObserverSpec::Eso { .. } => (10.0, 5000.0),
-        ObserverSpec::TvgDob(_) => (1.0, 5000.0),
+        // Up to omega_o T = 100 (p = e^-100: deadbeat); the noise-free C4 optimum is near 2e4.
+        ObserverSpec::Eso { .. } => (10.0, 1e5),
+        ObserverSpec::TvgDob(_) => (1.0, 1e5),
     }
 }
 
@@ -125,7 +126,7 @@ const TUNE_REFINE: usize = 20;
 
 /// The scenario of one seed (module docs).
 pub fn scenario_for_seed(base: &ServoExperiment, seed: u64) -> ServoExperiment {
-    let mut rng = SplitMix64::new(seed ^ 0x5e7_0_c4c5);
+    let mut rng = SplitMix64::new(seed ^ 0x5e70_c4c5);
     let mut u = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     let mut e = base.clone();
     e.static_load_torque = base.static_load_torque * (0.5 + u());
@@ -145,7 +146,12 @@ fn label_seed(label: &str) -> u64 {
 /// A comparison decided by [`IntervalRule::V2`], stored in the shared [`Comparison`] shape:
 /// `median_improvement` = the relative effect −median(δ)/median(b), `improvement_low/high` =
 /// the bootstrap interval of −δ relative to median(b).
-fn v2_comparison(factors: &[(&str, &str)], metric: &str, cand: &[f64], base: &[f64]) -> Result<Comparison> {
+fn v2_comparison(
+    factors: &[(&str, &str)],
+    metric: &str,
+    cand: &[f64],
+    base: &[f64],
+) -> Result<Comparison> {
     let label = factors
         .iter()
         .map(|(k, v)| format!("{k}={v}"))
@@ -188,7 +194,10 @@ pub struct Setting {
 }
 
 /// The regimes' settings (module docs) for scenario `base`, tuned on `tuning` runs.
-fn settings(base: &ServoExperiment, tuning: &[(ServoExperiment, ServoRun)]) -> Result<Vec<Setting>> {
+fn settings(
+    base: &ServoExperiment,
+    tuning: &[(ServoExperiment, ServoRun)],
+) -> Result<Vec<Setting>> {
     let (p, dt) = (base.plant, base.dt);
     let wn = -base.s.ln() / dt;
     let chain = ObserverSpec::Chain { s: base.s };
@@ -217,7 +226,11 @@ fn settings(base: &ServoExperiment, tuning: &[(ServoExperiment, ServoRun)]) -> R
     // Matched natural frequency.
     push("matched natural frequency", chain, paper.clone())?;
     let m = format!("= chain's -ln(s)/T = {wn:.1} rad/s");
-    push("matched natural frequency", ObserverSpec::Eso { bandwidth: wn }, m.clone())?;
+    push(
+        "matched natural frequency",
+        ObserverSpec::Eso { bandwidth: wn },
+        m.clone(),
+    )?;
     push(
         "matched natural frequency",
         ObserverSpec::TvgDob(TvgDobConfig { l_inf: wn, ..tvg }),
@@ -225,7 +238,11 @@ fn settings(base: &ServoExperiment, tuning: &[(ServoExperiment, ServoRun)]) -> R
     )?;
     // Matched noise gain.
     push("matched noise gain", chain, paper)?;
-    for spec in [ObserverSpec::Eso { bandwidth: wn }, ObserverSpec::TvgDob(tvg), kalman] {
+    for spec in [
+        ObserverSpec::Eso { bandwidth: wn },
+        ObserverSpec::TvgDob(tvg),
+        kalman,
+    ] {
         let (lo, hi) = knob_range(&spec);
         match match_noise_gain(&spec, &p, dt, g_chain, lo, hi) {
             Ok(v) => push(
@@ -239,7 +256,11 @@ fn settings(base: &ServoExperiment, tuning: &[(ServoExperiment, ServoRun)]) -> R
             }) => {
                 // Unreachable in [lo, hi] (the stand-in's gain saturates): the closest end.
                 let (glo, ghi) = (gain(&spec.with_knob(lo))?, gain(&spec.with_knob(hi))?);
-                let v = if (glo - g_chain).abs() < (ghi - g_chain).abs() { lo } else { hi };
+                let v = if (glo - g_chain).abs() < (ghi - g_chain).abs() {
+                    lo
+                } else {
+                    hi
+                };
                 push(
                     "matched noise gain",
                     spec.with_knob(v),
@@ -250,7 +271,12 @@ fn settings(base: &ServoExperiment, tuning: &[(ServoExperiment, ServoRun)]) -> R
         }
     }
     // Each at its best.
-    for spec in [chain, kalman, ObserverSpec::Eso { bandwidth: wn }, ObserverSpec::TvgDob(tvg)] {
+    for spec in [
+        chain,
+        kalman,
+        ObserverSpec::Eso { bandwidth: wn },
+        ObserverSpec::TvgDob(tvg),
+    ] {
         let (lo, hi) = knob_range(&spec);
         let t = tune_log(lo, hi, TUNE_GRID, TUNE_REFINE, |v| {
             let sp = spec.with_knob(v);
@@ -277,7 +303,11 @@ fn settings(base: &ServoExperiment, tuning: &[(ServoExperiment, ServoRun)]) -> R
     Ok(out)
 }
 
-const REGIMES: [&str; 3] = ["matched natural frequency", "matched noise gain", "each at its best"];
+const REGIMES: [&str; 3] = [
+    "matched natural frequency",
+    "matched noise gain",
+    "each at its best",
+];
 
 /// RMS of the vibration component of T_L over an interval (the C5 floor of an estimator that
 /// tracks the pulse and static load exactly but not the 80–200 Hz vibration).
@@ -310,11 +340,26 @@ fn claim(
 ) -> Result<serde_json::Value> {
     let sets = settings(base, tuning)?;
     let n = eval.len();
+    let floor = base.noise.then(|| {
+        let fl = |a: f64, b: f64| {
+            let v: Vec<f64> = eval
+                .iter()
+                .map(|(e, r)| vibration_floor(e, r, a, b))
+                .collect();
+            crate::stats::median(&v).unwrap_or(f64::NAN)
+        };
+        let [t0, t1] = base.disturbance_window;
+        [
+            ("start-up", fl(0.0, base.startup_interval)),
+            ("window", fl(t0, t1)),
+            ("whole run", fl(0.0, base.duration)),
+        ]
+    });
     let mut comps = Vec::new();
     let mut ev = Vec::new();
     let mut t = Table::new(
         format!("{id}: median over {n} evaluation seeds of the RMS estimation error (load position rad, load velocity rad/s, load torque N m); ESO and [14] stand-in load side through static compliance; '-' = not in this regime"),
-        &["regime", "interval", "quantity", "chain (proposed)", "kalman", "eso", "tvg-dob [14] stand-in"],
+        &["regime", "interval", "quantity", "chain (proposed)", "kalman", "eso", "tvg-dob [14] stand-in", "vibration floor"],
     );
     let mut gt = Table::new(
         format!("{id}: every observer's gain and its origin (natural frequency rad/s; noise gain = RMS T_L estimate per RMS rad of white encoder noise)"),
@@ -326,7 +371,8 @@ fn claim(
             s.spec.name().into(),
             s.spec.knob_name().into(),
             format!("{:.4e}", s.spec.knob()),
-            s.natural_frequency.map_or("-".into(), |w| format!("{w:.1}")),
+            s.natural_frequency
+                .map_or("-".into(), |w| format!("{w:.1}")),
             format!("{:.3e}", s.noise_gain),
             s.origin.clone(),
         ]);
@@ -350,7 +396,8 @@ fn claim(
             .unwrap_or_default();
         for (iname, ifn) in INTERVALS {
             for (qname, qfn) in QUANTITIES {
-                let vals = |v: &[ObserverErrors]| v.iter().map(|o| qfn(&ifn(o))).collect::<Vec<f64>>();
+                let vals =
+                    |v: &[ObserverErrors]| v.iter().map(|o| qfn(&ifn(o))).collect::<Vec<f64>>();
                 let med = |name: &str| {
                     errs.iter()
                         .find(|(s, _)| s.spec.name() == name)
@@ -365,6 +412,13 @@ fn claim(
                     med("kalman"),
                     med("eso"),
                     med("tvg-dob"),
+                    match (&floor, qname) {
+                        (Some(fl), "disturbance") => fl
+                            .iter()
+                            .find(|(k, _)| *k == iname)
+                            .map_or("-".into(), |(_, v)| format!("{v:.3e}")),
+                        _ => "-".into(),
+                    },
                 ]);
                 let prop = vals(&chain);
                 for (s, v) in errs.iter().filter(|(s, _)| s.spec.name() != "chain") {
@@ -400,21 +454,12 @@ fn claim(
     let mut paragraphs = vec![
         "Two-mass joint of bks_controller::servo; every observer is replayed passively on the same recorded encoder samples and torques. Scoring on what is estimated: the chain and the Kalman filter estimate the load side with the two-mass model; the ESO and the [14] stand-in estimate the motor side and T_L, and their load side is derived through static compliance (theta_l = theta_m - (T_L + b2 omega)/K_s, omega_l = omega_m).".into(),
         format!("Scenario per seed: static load T_L0 = {:.3} N m x U(0.5, 1.5) present from t = 0 (a step for the observers, which start at T_L = 0), pulse amplitude {:.3} N m x U(0.5, 1.5). Gains tuned on seeds {:?}; verdicts on the disjoint evaluation seeds 1..={n}.", base.static_load_torque, base.load_torque_amplitude, TUNING_SEEDS),
+        format!("Regimes (the gains table states every knob's origin): 'matched natural frequency' = chain at the scenario's s, ESO omega_o and stand-in L_inf at the chain's Butterworth radius -ln(s)/T (the Kalman filter has no radius and is not in this regime); 'matched noise gain' = each baseline's knob bisected so that white encoder noise reaches its T_L estimate with the chain's gain; 'each at its best' = every observer, the chain's s included, at the knob minimising the median whole-run T_L RMS error over the tuning seeds ({TUNE_GRID}-point log grid + {TUNE_REFINE} golden-section steps). Verdict per (regime, baseline, quantity, interval): {}.", IntervalRule::V2.describe()),
         format!("Kalman filter: T_L a random walk of intensity q (the knob), encoder noise variance r = {:.1e} rad^2 (design values; the C4 data are noise-free).", base.encoder_noise_sigma.powi(2).max(1e-12)),
     ];
-    if base.noise {
-        let fl = |a: f64, b: f64| {
-            let v: Vec<f64> = eval.iter().map(|(e, r)| vibration_floor(e, r, a, b)).collect();
-            crate::stats::median(&v).unwrap_or(f64::NAN)
-        };
-        let [t0, t1] = base.disturbance_window;
-        let floor = [
-            ("start-up", fl(0.0, base.startup_interval)),
-            ("window", fl(t0, t1)),
-            ("whole run", fl(0.0, base.duration)),
-        ];
+    if let Some(floor) = &floor {
         paragraphs.push(format!(
-            "Vibration floor of the disturbance error (RMS of the {:.0}-{:.0} Hz vibration part of T_L: the error of an estimator that tracks static load and pulse exactly but not the vibration), median over the seeds: {}.",
+            "Vibration floor of the disturbance error (RMS of the {:.0}-{:.0} Hz vibration part of T_L: the error of an estimator that tracks static load and pulse exactly but not the vibration), median over the seeds, also in the table's last column: {}.",
             base.torque_noise_band[0],
             base.torque_noise_band[1],
             floor.iter().map(|(k, v)| format!("{k} {v:.3e} N m")).collect::<Vec<_>>().join(", ")

@@ -244,7 +244,7 @@ pub fn noise_gain(spec: &ObserverSpec, p: &TwoMassParams, dt: f64) -> Result<f64
     }
 }
 
-/// The knob value in [`lo`, `hi`] at which `spec`'s [`noise_gain`] equals `target`, by
+/// The knob value in [lo, hi] at which `spec`'s [`noise_gain`] equals `target`, by
 /// bisection in log-knob (the gain increases with the knob for ESO, stand-in and Kalman, and
 /// decreases with s for the chain; the direction is detected from the ends).
 ///
@@ -295,7 +295,7 @@ pub struct Tuned {
     pub evaluations: usize,
 }
 
-/// Minimises `cost` over the knob range [`lo`, `hi`] (> 0): `grid` log-spaced points, then
+/// Minimises `cost` over the knob range [lo, hi] (> 0): `grid` log-spaced points, then
 /// golden-section search in ln(knob) on the two grid cells around the grid minimum, `refine`
 /// iterations (each shrinks the bracket by 0.618). Non-finite costs count as +∞.
 ///

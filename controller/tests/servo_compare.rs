@@ -127,7 +127,7 @@ fn noise_gain_is_monotone_and_matching_reproduces_the_target() {
         let v = match_noise_gain(&spec, &p, dt, target, lo, hi).unwrap();
         let got = g(spec.with_knob(v));
         let chain = target;
-        // 60 bisections in ln knob over ≤ 32 nepers: knob to 3e-17 relative; the gain is
+        // 40 bisections in ln knob over ≤ 32 nepers: knob to 3e-11 relative; the gain is
         // smooth in the knob, so the residual is rounding of the impulse sums: 1e-9.
         assert!(
             (got / chain - 1.0).abs() < 1e-9,

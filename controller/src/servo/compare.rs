@@ -43,6 +43,9 @@ use serde::Serialize;
 pub const WARMUP_S: f64 = 3.0;
 /// Length of the impulse response summed by [`noise_gain`], s.
 pub const IMPULSE_S: f64 = 2.0;
+/// Bisection steps of [`match_noise_gain`]: over a range of ≤ 32 nepers the knob is then fixed
+/// to 32·2⁻⁴⁰ ≈ 3e-11 relative.
+pub const BISECTIONS: usize = 40;
 
 /// An observer and the value of its knob (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -270,7 +273,7 @@ pub fn match_noise_gain(
         });
     }
     let (mut a, mut b) = (lo.ln(), hi.ln());
-    for _ in 0..60 {
+    for _ in 0..BISECTIONS {
         let m = 0.5 * (a + b);
         let above = g(m.exp())? > target;
         if above == increasing {

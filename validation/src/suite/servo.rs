@@ -270,23 +270,31 @@ fn settings(
             Err(e) => return Err(se("noise-gain matching", e)),
         }
     }
-    // Each at its best.
-    for spec in [
+    // Each at its best: the four sweeps are independent, run in parallel.
+    use rayon::prelude::*;
+    let specs = [
         chain,
         kalman,
         ObserverSpec::Eso { bandwidth: wn },
         ObserverSpec::TvgDob(tvg),
-    ] {
-        let (lo, hi) = knob_range(&spec);
-        let t = tune_log(lo, hi, TUNE_GRID, TUNE_REFINE, |v| {
-            let sp = spec.with_knob(v);
-            let costs = tuning
-                .iter()
-                .map(|(e, r)| sp.errors(r, e).map(|o| o.whole.load_torque))
-                .collect::<std::result::Result<Vec<f64>, _>>()?;
-            Ok(crate::stats::median(&costs).unwrap_or(f64::INFINITY))
+    ];
+    let tuned = specs
+        .par_iter()
+        .map(|spec| {
+            let (lo, hi) = knob_range(spec);
+            tune_log(lo, hi, TUNE_GRID, TUNE_REFINE, |v| {
+                let sp = spec.with_knob(v);
+                let costs = tuning
+                    .iter()
+                    .map(|(e, r)| sp.errors(r, e).map(|o| o.whole.load_torque))
+                    .collect::<std::result::Result<Vec<f64>, _>>()?;
+                Ok(crate::stats::median(&costs).unwrap_or(f64::INFINITY))
+            })
+            .map(|t| (*spec, lo, hi, t))
+            .map_err(|e| se("tuning sweep", e))
         })
-        .map_err(|e| se("tuning sweep", e))?;
+        .collect::<Result<Vec<_>>>()?;
+    for (spec, lo, hi, t) in tuned {
         push(
             "each at its best",
             spec.with_knob(t.knob),

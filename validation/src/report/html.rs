@@ -30,6 +30,22 @@ fn table(t: &Table, out: &mut String) {
     out.push_str("</table>\n");
 }
 
+/// An HTML id for a section title: ASCII letters and digits kept, everything else `-`.
+fn section_id(title: &str) -> String {
+    let mut id: String = title
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    id.truncate(40);
+    format!("s-{}", id.trim_matches('-'))
+}
+
 /// Renders the whole report as one HTML page.
 pub fn render(r: &Report) -> String {
     let s = &r.summary;
@@ -44,19 +60,19 @@ pub fn render(r: &Report) -> String {
         "<h2>Verdicts</h2>\n<p>{}</p>\n",
         esc(&s.verdict_counts())
     ));
-    out.push_str("<table><tr><th>claim</th><th>statement</th><th>verdict</th><th>evidence</th><th>decision rule</th></tr>");
+    out.push_str("<table class=\"verdicts\"><tr><th>claim</th><th>statement</th><th>verdict</th><th>decisive comparison: median [interval], n</th></tr>");
     for c in &s.claims {
         out.push_str(&format!(
-            "<tr class=\"{}\"><td>{}</td><td>{}</td><td><b>{}</b></td><td>{}</td><td>{}</td></tr>",
+            "<tr class=\"{}\"><td><a href=\"#{}\">{}</a></td><td>{}</td><td><b>{}</b></td><td>{}</td></tr>",
             esc(&c.verdict_kind),
+            esc(&section_id(&format!("{} — evidence: {}", c.id, c.verdict))),
             esc(&c.id),
             esc(&c.claim),
             esc(&c.verdict.to_string()),
-            esc(&c.evidence),
-            esc(&c.rule)
+            esc(&super::headline_text(c)),
         ));
     }
-    out.push_str("</table>\n");
+    out.push_str("</table>\n<p>Each claim's rule, evidence and every comparison are in its section below (click the claim).</p>\n");
     if !s.components.is_empty() {
         let mut t = Table::new("Components", &["component", "status"]);
         for (k, v) in &s.components {
@@ -65,7 +81,11 @@ pub fn render(r: &Report) -> String {
         table(&t, &mut out);
     }
     for sec in &r.sections {
-        out.push_str(&format!("<h2>{}</h2>\n", esc(&sec.title)));
+        out.push_str(&format!(
+            "<h2 id=\"{}\">{}</h2>\n",
+            esc(&section_id(&sec.title)),
+            esc(&sec.title)
+        ));
         for p in &sec.paragraphs {
             out.push_str(&format!("<p>{}</p>\n", esc(p)));
         }

@@ -42,21 +42,25 @@ pub fn render(r: &Report) -> String {
     out.push_str("## Verdicts\n\n");
     out.push_str(&s.verdict_counts());
     out.push_str("\n\n");
-    let mut v = Table::new("", &["claim", "statement", "verdict", "evidence"]);
+    let mut v = Table::new(
+        "",
+        &[
+            "claim",
+            "statement",
+            "verdict",
+            "decisive comparison: median [interval], n",
+        ],
+    );
     for c in &s.claims {
         v.row(vec![
             c.id.clone(),
             c.claim.clone(),
             format!("**{}**", c.verdict),
-            c.evidence.clone(),
+            super::headline_text(c),
         ]);
     }
     table(&v, &mut out);
-    out.push_str("Decision rules:\n\n");
-    for c in &s.claims {
-        out.push_str(&format!("- {}: {}\n", c.id, c.rule));
-    }
-    out.push('\n');
+    out.push_str("Each claim's rule, evidence and every comparison are in its section below.\n\n");
     if !s.components.is_empty() {
         let mut t = Table::new("Components", &["component", "status"]);
         for (k, v) in &s.components {

@@ -13,10 +13,12 @@
 pub mod csv;
 pub mod html;
 pub mod markdown;
+pub mod plots;
 pub mod svg;
 
 use crate::error::{Result, ValidationError};
-use crate::verdict::ClaimResult;
+use crate::verdict::{ClaimResult, Comparison};
+use plots::{ForestPlot, ForestRow};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -145,9 +147,208 @@ impl Summary {
     }
 }
 
+/// The forest-plot row of one comparison — **the one place that maps a claim's comparison to
+/// (label, median, lo, hi, n)**; a comparison type with a median paired difference and its
+/// bootstrap interval plugs in here. Today's [`Comparison`] carries the paired *relative
+/// improvement* (baseline − candidate)/scale and the quantile band its decision rule uses; the
+/// row shows its negative in % (candidate − baseline, negative = candidate better), so the sign
+/// convention matches the maps.
+pub fn forest_row(c: &Comparison) -> ForestRow {
+    let r = &c.result;
+    // Conditions first: they tell the rows apart; a long label is cut at its end.
+    let label = if c.factors.is_empty() {
+        c.metric.clone()
+    } else {
+        format!("{} | {}", c.label(), c.metric)
+    };
+    ForestRow {
+        label,
+        median: -100.0 * r.median_improvement,
+        lo: Some(-100.0 * r.improvement_high),
+        hi: Some(-100.0 * r.improvement_low),
+        n: r.n,
+    }
+}
+
+/// Axis label of [`forest_row`]'s values.
+pub const FOREST_AXIS: &str =
+    "paired relative difference (candidate − baseline) / scale, % — negative: candidate better";
+
+/// The headline of a claim: its decisive comparison — the one most favourable to the claim (the
+/// largest median relative improvement), so a claim that does not hold fails even at its best,
+/// and a claim that holds (only when …) shows the comparison that carries it. `None` for a claim
+/// decided without comparisons (e.g. a direct numerical check; its evidence says how).
+pub fn headline(c: &ClaimResult) -> Option<(ForestRow, &Comparison)> {
+    c.comparisons
+        .iter()
+        .filter(|k| k.result.median_improvement.is_finite())
+        .max_by(|a, b| {
+            a.result
+                .median_improvement
+                .total_cmp(&b.result.median_improvement)
+        })
+        .map(|k| (forest_row(k), k))
+}
+
+/// The headline in words: `label: median [lo, hi] %, n = …`.
+pub fn headline_text(c: &ClaimResult) -> String {
+    match headline(c) {
+        None => "— (no paired comparison; see the claim's section)".into(),
+        Some((r, k)) => format!(
+            "{}: {:+.1} % [{:+.1}, {:+.1}], n = {} — {} (negative = candidate better)",
+            r.label,
+            r.median,
+            r.lo.unwrap_or(f64::NAN),
+            r.hi.unwrap_or(f64::NAN),
+            r.n,
+            match k.result.outcome {
+                crate::verdict::Outcome::Better => "candidate better",
+                crate::verdict::Outcome::Worse => "candidate worse",
+                crate::verdict::Outcome::NoClearDifference => "no clear difference",
+            }
+        ),
+    }
+}
+
 impl Report {
-    /// All files of the report: (relative name, bytes). `summary.files` is filled in.
+    /// The report as rendered (issue 15, item 7): the figures and sections derived from the
+    /// claims are added — a forest plot of every claim's headline (`forest_headlines`), and per
+    /// claim a section "Cx — evidence" with its rule, evidence, every comparison in a table and a
+    /// forest plot of them (`forest_cx`) — placed before the experiment sections.
+    ///
+    /// # Errors
+    /// A forest plot whose rows fail [`ForestPlot::check`].
+    pub fn with_claim_views(&self) -> Result<Report> {
+        let mut r = self.clone();
+        let mut sections = Vec::new();
+        let heads: Vec<ForestRow> = self
+            .summary
+            .claims
+            .iter()
+            .filter_map(|c| {
+                headline(c).map(|(mut row, _)| {
+                    row.label = format!("{}: {}", c.id, row.label);
+                    row
+                })
+            })
+            .collect();
+        let mut overview = Section {
+            title: "Headlines — the decisive comparison of each claim".into(),
+            ..Section::default()
+        };
+        overview.paragraphs.push(
+            "Each claim's decisive comparison is the one most favourable to the claim (largest median improvement): a claim that does not hold fails even there. Dot: median paired difference; bar: the interval its decision rule uses; n: pairs.".into(),
+        );
+        if !heads.is_empty() {
+            let svg = ForestPlot {
+                title: "Decisive comparison per claim".into(),
+                x_label: FOREST_AXIS.into(),
+                rows: heads,
+                decimals: 1,
+            }
+            .render()?;
+            r.figures.push(NamedFigure {
+                name: "forest_headlines".into(),
+                caption: "Forest plot of the claims' decisive paired comparisons.".into(),
+                svg,
+            });
+            overview.figures.push("forest_headlines".into());
+        }
+        sections.push(overview);
+        for c in &self.summary.claims {
+            let mut sec = Section {
+                title: format!("{} — evidence: {}", c.id, c.verdict),
+                ..Section::default()
+            };
+            sec.paragraphs.push(format!("Claim: {}", c.claim));
+            sec.paragraphs.push(format!("Decision rule: {}", c.rule));
+            sec.paragraphs.push(format!("Evidence: {}", c.evidence));
+            if !c.comparisons.is_empty() {
+                let mut t = Table::new(
+                    format!("{}: every comparison behind the verdict", c.id),
+                    &[
+                        "conditions",
+                        "metric",
+                        "outcome",
+                        "n",
+                        "candidate median",
+                        "baseline median",
+                        "median difference (candidate − baseline)/scale, % (negative = candidate better)",
+                        "rule interval, %",
+                    ],
+                );
+                for k in &c.comparisons {
+                    let p = &k.result;
+                    t.row(vec![
+                        k.label(),
+                        k.metric.clone(),
+                        format!("{:?}", p.outcome),
+                        p.n.to_string(),
+                        format!("{:.4e}", p.candidate_median),
+                        format!("{:.4e}", p.baseline_median),
+                        format!("{:+.1}", -100.0 * p.median_improvement),
+                        format!(
+                            "[{:+.1}, {:+.1}]",
+                            -100.0 * p.improvement_high,
+                            -100.0 * p.improvement_low
+                        ),
+                    ]);
+                }
+                sec.tables.push(t);
+                // One metric for all rows: it goes into the title and the rows show conditions.
+                let one_metric = c
+                    .comparisons
+                    .iter()
+                    .all(|k| k.metric == c.comparisons[0].metric);
+                let rows: Vec<ForestRow> = c
+                    .comparisons
+                    .iter()
+                    .map(|k| {
+                        let mut row = forest_row(k);
+                        if one_metric && !k.factors.is_empty() {
+                            row.label = k.label();
+                        }
+                        row
+                    })
+                    .collect();
+                let name = format!("forest_{}", c.id.to_lowercase());
+                let title = if one_metric {
+                    format!("{}: {}", c.id, c.comparisons[0].metric)
+                } else {
+                    format!("{}: paired comparisons", c.id)
+                };
+                let svg = ForestPlot {
+                    title,
+                    x_label: FOREST_AXIS.into(),
+                    rows,
+                    decimals: 1,
+                }
+                .render()?;
+                r.figures.push(NamedFigure {
+                    name: name.clone(),
+                    caption: format!(
+                        "{}: every paired comparison, median and rule interval.",
+                        c.id
+                    ),
+                    svg,
+                });
+                sec.figures.push(name);
+            }
+            sections.push(sec);
+        }
+        sections.extend(std::mem::take(&mut r.sections));
+        r.sections = sections;
+        Ok(r)
+    }
+
+    /// All files of the report: (relative name, bytes). `summary.files` is filled in. The claim
+    /// views of [`Report::with_claim_views`] are added first.
     pub fn render(&self) -> Result<Vec<(String, Vec<u8>)>> {
+        let view = self.with_claim_views()?;
+        view.render_as_is()
+    }
+
+    fn render_as_is(&self) -> Result<Vec<(String, Vec<u8>)>> {
         let mut files: Vec<(String, Vec<u8>)> = Vec::new();
         for f in &self.figures {
             check_name(&f.name)?;
@@ -289,6 +490,79 @@ mod tests {
                 csv::Csv::new().column("t", vec![0.0, 1.0]),
             )],
         }
+    }
+
+    fn claim_with_two_comparisons() -> ClaimResult {
+        use crate::verdict::{Comparison, DecisionRule};
+        let rule = DecisionRule {
+            margin: 0.05,
+            tail: 0.1,
+        };
+        let better = Comparison::new(
+            &[("case", "2")],
+            "window error",
+            &[1.0, 1.0, 1.0, 1.0],
+            &[2.0, 2.0, 2.0, 2.0],
+            rule,
+        )
+        .unwrap();
+        let worse = Comparison::new(
+            &[("case", "1")],
+            "window error",
+            &[3.0, 3.0, 3.0, 3.0],
+            &[2.0, 2.0, 2.0, 2.0],
+            rule,
+        )
+        .unwrap();
+        ClaimResult::from_comparisons(
+            "C2",
+            claim_text("C2"),
+            "rule",
+            "ev".into(),
+            vec![worse, better],
+        )
+    }
+
+    #[test]
+    fn headline_is_the_comparison_most_favourable_to_the_claim() {
+        let c = claim_with_two_comparisons();
+        let (row, k) = headline(&c).unwrap();
+        assert_eq!(k.label(), "case = 2");
+        // (2 − 1)/2 = 50 % improvement, shown as candidate − baseline = −50 %.
+        assert_eq!((row.median, row.n), (-50.0, 4));
+        assert_eq!(
+            headline_text(&c),
+            "case = 2 | window error: -50.0 % [-50.0, -50.0], n = 4 — candidate better (negative = candidate better)"
+        );
+        let none = ClaimResult::not_measured("C4", claim_text("C4"), "x");
+        assert!(headline(&none).is_none());
+    }
+
+    #[test]
+    fn claim_views_add_forest_plots_and_evidence_sections_before_the_experiments() {
+        let mut r = sample_report();
+        r.summary.claims.push(claim_with_two_comparisons());
+        let v = r.with_claim_views().unwrap();
+        let names: Vec<&str> = v.figures.iter().map(|f| f.name.as_str()).collect();
+        assert!(
+            names.contains(&"forest_headlines") && names.contains(&"forest_c2"),
+            "{names:?}"
+        );
+        let titles: Vec<&str> = v.sections.iter().map(|s| s.title.as_str()).collect();
+        assert!(titles[0].starts_with("Headlines"));
+        assert!(titles.iter().any(|t| t.starts_with("C2 — evidence")));
+        assert_eq!(*titles.last().unwrap(), "S", "experiment sections follow");
+        let c2 = v.figures.iter().find(|f| f.name == "forest_c2").unwrap();
+        assert_eq!(c2.svg.matches("<circle").count(), 2);
+        let files = r.render().unwrap();
+        let md = String::from_utf8(files.iter().find(|f| f.0 == "report.md").unwrap().1.clone())
+            .unwrap();
+        assert!(
+            md.contains("| C2 |") && md.contains("-50.0 % [-50.0, -50.0], n = 4"),
+            "{md}"
+        );
+        assert!(md.contains("Evidence: ev"));
+        assert!(files.iter().any(|f| f.0 == "forest_c2.svg"));
     }
 
     #[test]

@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 pub mod manipulator;
+pub mod maps;
 pub mod observer;
 pub mod operators;
 pub mod puma;
@@ -133,14 +134,20 @@ fn manipulator_c2_c3_c8(cfg: &SuiteConfig) -> Result<Part> {
     manipulator::run(&puma, &short, &manipulator_plan(cfg), cfg.progress)
 }
 
+/// The shipped sensitivity maps and the loop picture (issue 15, items 5–6; [`maps`]).
+fn maps_and_loop_picture(_cfg: &SuiteConfig) -> Result<Part> {
+    maps::run()
+}
+
 fn servo_c4_c5(cfg: &SuiteConfig) -> Result<Part> {
     servo::run(cfg.quick, cfg.servo_seeds, cfg.progress)
 }
 
-const EXPERIMENTS: [Experiment; 4] = [
+const EXPERIMENTS: [Experiment; 5] = [
     ("operators", operators_c1_c7),
     ("observer", observer_c6),
     ("manipulator", manipulator_c2_c3_c8),
+    ("maps_and_loop_picture", maps_and_loop_picture),
     ("servo", servo_c4_c5),
 ];
 

@@ -7,7 +7,7 @@
 //! Shard I/N (1 ≤ I ≤ N) holds the cells with k mod N = I − 1 (round-robin, so every shard gets
 //! a share of every factor level and the shards' run times stay close).
 
-use super::plan::{apply_seed, scenario_of, Plan, PlanSpec};
+use super::plan::{apply_seed, reference_table, scenario_of, Plan, PlanSpec};
 use crate::error::{Result, ValidationError};
 use serde_json::{json, Value as Json};
 
@@ -107,10 +107,32 @@ pub fn run_cell(plan: &Plan, cell: &Cell) -> String {
         let mut t = plan.combo_table(cell.combo)?;
         apply_seed(&mut t, spec.seeds[cell.seed])?;
         let scn = scenario_of(&t)?;
+        let window = plan.windows[cell.combo];
         let rec =
             bks_controller::control::run_named(&scn, controller).map_err(|e| e.to_string())?;
-        crate::cli::simulate::metrics_json(&rec, plan.windows[cell.combo], scn.duration)
-            .map_err(|e| format!("{e:#}"))
+        let mut m = crate::cli::simulate::metrics_json(&rec, window, scn.duration)
+            .map_err(|e| format!("{e:#}"))?;
+        if spec.attributable {
+            let rscn = scenario_of(&reference_table(&t)?)?;
+            let rrec = bks_controller::control::run_named(&rscn, controller)
+                .map_err(|e| format!("reference run (disturbance off): {e}"))?;
+            let rm = crate::cli::simulate::metrics_json(&rrec, window, rscn.duration)
+                .map_err(|e| format!("reference run (disturbance off): {e:#}"))?;
+            let (case, reference) = (&m["window_rms_error"], &rm["window_rms_error"]);
+            let diff: Vec<Json> = case
+                .as_array()
+                .into_iter()
+                .flatten()
+                .zip(reference.as_array().into_iter().flatten())
+                .map(|(c, r)| match (c.as_f64(), r.as_f64()) {
+                    (Some(c), Some(r)) => json!(c - r),
+                    _ => Json::Null,
+                })
+                .collect();
+            m["reference_window_rms_error"] = reference.clone();
+            m["attributable_window_rms_error"] = Json::Array(diff);
+        }
+        Ok(m)
     })();
     let (metrics, error) = match outcome {
         Ok(m) => (m, Json::Null),
@@ -141,6 +163,7 @@ mod tests {
             seeds: (1..=ns as u64).collect(),
             decisive: "rms_error".into(),
             decisive_joint: JointSel::Max,
+            attributable: false,
             factors: levels
                 .iter()
                 .enumerate()
@@ -192,6 +215,100 @@ mod tests {
         // Last factor fastest.
         assert_eq!(s.combo_digits(4), vec![1, 1]);
         assert_eq!(s.combo_json(5), json!({"k0": 1, "k1": 2}));
+    }
+
+    fn plan_text(extra: &str) -> String {
+        format!(
+            "[sweep]\nbase = \"small-base.toml\"\ncontrollers = [\"raw\", \"bks-smooth\"]\nbaseline = \"raw\"\nseeds = [4]\n{extra}\n[factors]\n\"disturbance.case\" = [0, 2]\n"
+        )
+    }
+
+    fn sweeps_dir() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sweeps/plan-under-test.toml")
+    }
+
+    #[test]
+    fn attributable_cells_subtract_the_same_seeds_reference_run() {
+        let plan = Plan::parse(
+            &plan_text("attributable = true\ndecisive = \"attributable_window_rms_error\""),
+            &sweeps_dir(),
+        )
+        .unwrap();
+        assert!(plan.spec.attributable);
+        for controller in 0..2 {
+            // Combination 0 has no disturbance: the cell *is* its reference, so with the same
+            // seed and noise realisation the attributable error is exactly 0 on every joint.
+            let line: Json = serde_json::from_str(&run_cell(
+                &plan,
+                &Cell {
+                    index: 0,
+                    combo: 0,
+                    controller,
+                    seed: 0,
+                },
+            ))
+            .unwrap();
+            let m = &line["metrics"];
+            assert!(line["error"].is_null(), "{line}");
+            let a = m["attributable_window_rms_error"].as_array().unwrap();
+            assert_eq!(a.len(), 6);
+            assert!(a.iter().all(|v| v.as_f64() == Some(0.0)), "{a:?}");
+            assert_eq!(m["reference_window_rms_error"], m["window_rms_error"]);
+            // Combination 1 (case 2): case − reference, joint by joint, and the pulse adds error.
+            let line: Json = serde_json::from_str(&run_cell(
+                &plan,
+                &Cell {
+                    index: 2 + controller,
+                    combo: 1,
+                    controller,
+                    seed: 0,
+                },
+            ))
+            .unwrap();
+            let m = &line["metrics"];
+            let (w, r, a) = (
+                m["window_rms_error"].as_array().unwrap(),
+                m["reference_window_rms_error"].as_array().unwrap(),
+                m["attributable_window_rms_error"].as_array().unwrap(),
+            );
+            for j in 0..6 {
+                let (w, r, a) = (
+                    w[j].as_f64().unwrap(),
+                    r[j].as_f64().unwrap(),
+                    a[j].as_f64().unwrap(),
+                );
+                assert_eq!(a, w - r, "joint {}", j + 1);
+            }
+            assert!(
+                a[0].as_f64().unwrap() > 0.0,
+                "the pulse adds error on joint 1: {a:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn attributable_metrics_need_the_plan_option() {
+        let e = Plan::parse(
+            &plan_text("decisive = \"attributable_window_rms_error\""),
+            &sweeps_dir(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("sweep.decisive") && e.contains("need `attributable = true`"),
+            "{e}"
+        );
+        let plain = Plan::parse(&plan_text(""), &sweeps_dir()).unwrap();
+        assert!(!plain.spec.attributable);
+        assert!(!plain
+            .spec
+            .metrics()
+            .contains(&"attributable_window_rms_error"));
+        // Without the option the manifest (and so the plan hash) has no `attributable` key.
+        assert!(serde_json::to_value(&plain.spec)
+            .unwrap()
+            .get("attributable")
+            .is_none());
     }
 
     #[test]

@@ -12,9 +12,9 @@
 //! The summary is a pure function of the plan spec and the set of cell lines, and cells are
 //! written in plan order, so a merged sweep's files equal an unsharded run's byte for byte.
 
-use super::bootstrap::{paired_mean_ci, PairedDiff, LEVEL, RESAMPLES};
+use super::bootstrap::{paired_mean_ci, paired_median_ci, PairedDiff, LEVEL, RESAMPLES};
 use super::cells::{Cell, Shard};
-use super::plan::{fnv1a64, JointSel, PlanSpec, METRICS};
+use super::plan::{fnv1a64, JointSel, PlanSpec};
 use crate::error::{Result, ValidationError};
 use crate::report::svg::esc;
 use serde_json::{json, Value as Json};
@@ -158,6 +158,17 @@ fn stat_json(values: &[Option<f64>], base: Option<&[Option<f64>]>, key: &str) ->
                 ci_hi,
             }) => json!({ "n": n, "mean_diff": mean_diff, "ci": [ci_lo, ci_hi] }),
         };
+        // The validation-v2 statistic (verdict::IntervalRule::V2): the median paired
+        // difference with its percentile bootstrap interval, same resampling key.
+        o["paired_median"] = match paired_median_ci(&d, LEVEL, RESAMPLES, seed)? {
+            None => Json::Null,
+            Some(PairedDiff {
+                n,
+                mean_diff: median_diff,
+                ci_lo,
+                ci_hi,
+            }) => json!({ "n": n, "median_diff": median_diff, "ci": [ci_lo, ci_hi] }),
+        };
     }
     Ok(o)
 }
@@ -173,9 +184,10 @@ pub fn summary(spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -
         .ok_or_else(|| sweep_err("plan", "baseline not among the controllers"))?;
     let dof = cells
         .values()
-        .filter_map(|c| c.value["metrics"][METRICS[0]].as_array().map(Vec::len))
+        .filter_map(|c| c.value["metrics"]["rms_error"].as_array().map(Vec::len))
         .max()
         .unwrap_or(0);
+    let metric_names = spec.metrics();
     // values[ctrl][metric][joint][seed]
     let mut groups = Vec::new();
     let (mut recorded, mut failed) = (0usize, 0usize);
@@ -183,7 +195,7 @@ pub fn summary(spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -
         let cell_of =
             |c: usize, s: usize| cells.get(&((combo * nc + c) * ns + s)).map(|l| &l.value);
         let table = |c: usize| -> Vec<Vec<Vec<Option<f64>>>> {
-            METRICS
+            metric_names
                 .iter()
                 .map(|m| {
                     (0..dof)
@@ -213,7 +225,7 @@ pub fn summary(spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -
             let name = &spec.controllers[c];
             let t = table(c);
             let mut metrics = serde_json::Map::new();
-            for (mi, m) in METRICS.iter().enumerate() {
+            for (mi, m) in metric_names.iter().enumerate() {
                 let per_joint: Vec<Json> = (0..dof)
                     .map(|j| {
                         stat_json(
@@ -308,7 +320,7 @@ pub fn summary_csv(spec: &PlanSpec, summary: &Json) -> String {
             );
         };
         row(&mut out, &spec.decisive, "decisive", &g["decisive"]);
-        for m in METRICS {
+        for m in spec.metrics() {
             for (j, s) in g["metrics"][m]
                 .as_array()
                 .unwrap_or(&empty)
@@ -318,6 +330,54 @@ pub fn summary_csv(spec: &PlanSpec, summary: &Json) -> String {
                 row(&mut out, m, &(j + 1).to_string(), s);
             }
         }
+    }
+    out
+}
+
+/// `paired.csv`: the decisive scalar's paired comparison per combination and non-baseline
+/// controller, compact enough to ship with a plan — combination, the factor values, controller,
+/// baseline, n, the median paired difference and its 95 % bootstrap interval (validation v2), the
+/// paired mean difference and its interval, and the baseline's median.
+pub fn paired_csv(spec: &PlanSpec, summary: &Json) -> String {
+    let mut out = String::from("combination");
+    for f in &spec.factors {
+        out.push(',');
+        out.push_str(&csv_field(&f.key));
+    }
+    out.push_str(",controller,baseline,metric,n,median_diff,median_ci_lo,median_ci_hi,mean_diff,mean_ci_lo,mean_ci_hi,baseline_median\n");
+    let empty = Vec::new();
+    let groups = summary["groups"].as_array().unwrap_or(&empty);
+    let base_median = |combo: &Json| {
+        groups
+            .iter()
+            .find(|g| g["combination"] == *combo && g["controller"] == spec.baseline.as_str())
+            .map_or(String::new(), |g| num(&g["decisive"]["median"]))
+    };
+    for g in groups
+        .iter()
+        .filter(|g| g["controller"] != spec.baseline.as_str())
+    {
+        let _ = write!(out, "{}", g["combination"]);
+        for f in &spec.factors {
+            out.push(',');
+            out.push_str(&csv_field(&plain(&g["factors"][f.key.as_str()])));
+        }
+        let (pm, p) = (&g["decisive"]["paired_median"], &g["decisive"]["paired"]);
+        let _ = writeln!(
+            out,
+            ",{},{},{},{},{},{},{},{},{},{},{}",
+            csv_field(g["controller"].as_str().unwrap_or("")),
+            csv_field(&spec.baseline),
+            csv_field(&spec.decisive),
+            pm["n"].as_u64().map(|x| x.to_string()).unwrap_or_default(),
+            num(&pm["median_diff"]),
+            num(&pm["ci"][0]),
+            num(&pm["ci"][1]),
+            num(&p["mean_diff"]),
+            num(&p["ci"][0]),
+            num(&p["ci"][1]),
+            base_median(&g["combination"]),
+        );
     }
     out
 }
@@ -550,7 +610,7 @@ pub fn index_html(spec: &PlanSpec, summary: &Json, heatmap_files: &[String]) -> 
     );
     let _ = writeln!(
         h,
-        "<p>Decisive metric: <code>{}</code>. Paired statistic: {}. Files: <a href=\"summary.json\">summary.json</a>, <a href=\"summary.csv\">summary.csv</a>, <a href=\"cells.jsonl\">cells.jsonl</a>.</p>",
+        "<p>Decisive metric: <code>{}</code>. Paired statistic: {}. Files: <a href=\"summary.json\">summary.json</a>, <a href=\"summary.csv\">summary.csv</a>, <a href=\"paired.csv\">paired.csv</a>, <a href=\"cells.jsonl\">cells.jsonl</a>.</p>",
         esc(&spec.decisive),
         esc(summary["paired_statistic"].as_str().unwrap_or(""))
     );
@@ -611,6 +671,7 @@ pub fn finalize(
     text.push('\n');
     write("summary.json", text.as_bytes())?;
     write("summary.csv", summary_csv(spec, &s).as_bytes())?;
+    write("paired.csv", paired_csv(spec, &s).as_bytes())?;
     let maps = heatmaps(spec, &s);
     for (name, svg) in &maps {
         write(name, svg.as_bytes())?;

@@ -8,6 +8,7 @@
 //! seeds = 8                             # seeds 1..=8, or an explicit list [3, 5, 11]
 //! decisive = "window_rms_error"         # metric of the heatmaps (default window_rms_error)
 //! decisive_joint = "max"                # "max" over joints (default) or a joint number 1..=dof
+//! attributable = false                  # true: each cell also runs its reference (module docs)
 //!
 //! [factors]                             # dotted scenario keys; the grid is their product
 //! "noise.measurement_sigma" = [1e-4, 1e-3]
@@ -19,6 +20,11 @@
 //! key (byte order), values in the order given. A seed s sets `nominal.seed = s` and the noise
 //! seeds `noise.vibration_seed = 7s + 1`, `noise.measurement_seed = 7s + 2`, as the validation
 //! suite does per Monte Carlo seed (`suite::puma`); those three keys cannot be factors.
+//!
+//! With `attributable = true` every cell also runs its reference — the same scenario tree with
+//! `disturbance.case = 0` ([`reference_table`]): same seed, same noise seeds, same window — and
+//! records [`ATTRIBUTABLE_METRICS`], of which `attributable_window_rms_error` (case − reference)
+//! can be the decisive metric. That is the disturbance-attributable error of issue 15.
 //!
 //! Checked before anything is written, each error naming the plan (or base) file and the key:
 //! unknown keys in the plan, an empty or non-list factor, a duplicate value, a value the scenario
@@ -49,6 +55,15 @@ pub const METRICS: [&str; 7] = [
     "settling_time_s",
     "effort",
     "chattering",
+];
+
+/// Metrics added to every cell when the plan sets `attributable = true` (one value per joint):
+/// the window RMS error of the reference run (the same cell with `disturbance.case = 0`: same
+/// seed, same noise realisation, same window) and the disturbance-attributable window error,
+/// the case's `window_rms_error` minus the reference's (issue 15, item 1).
+pub const ATTRIBUTABLE_METRICS: [&str; 2] = [
+    "reference_window_rms_error",
+    "attributable_window_rms_error",
 ];
 
 /// Largest number of cells a plan may span (guards against a typo making 10¹² cells).
@@ -95,9 +110,24 @@ pub struct PlanSpec {
     pub decisive_joint: JointSel,
     /// The factors, sorted by key.
     pub factors: Vec<Factor>,
+    /// Whether every cell also runs its reference (disturbance off) and records
+    /// [`ATTRIBUTABLE_METRICS`]. Absent from the manifest when false, so plans without the key
+    /// keep their hash.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub attributable: bool,
 }
 
 impl PlanSpec {
+    /// The per-joint metrics of every cell: [`METRICS`], plus [`ATTRIBUTABLE_METRICS`] when
+    /// `attributable`.
+    pub fn metrics(&self) -> Vec<&'static str> {
+        let mut m = METRICS.to_vec();
+        if self.attributable {
+            m.extend(ATTRIBUTABLE_METRICS);
+        }
+        m
+    }
+
     /// Number of factor combinations (product of the value counts; 1 with no factors).
     pub fn combinations(&self) -> usize {
         self.factors.iter().map(|f| f.values.len()).product()
@@ -168,6 +198,8 @@ struct RawSweep {
     decisive: Option<String>,
     #[serde(default)]
     decisive_joint: Option<toml::Value>,
+    #[serde(default)]
+    attributable: bool,
 }
 
 /// An error on `key` of `file`, with the key's line when it can be found in `text`.
@@ -277,6 +309,18 @@ pub fn apply_seed(table: &mut toml::Table, seed: u64) -> Result<(), String> {
         int(seed.wrapping_mul(7).wrapping_add(2))?,
     )?;
     Ok(())
+}
+
+/// The reference of a cell's scenario tree (issue 15, item 1): the same tree with the
+/// disturbance switched off (`disturbance.case = 0`, window key removed); seed, noise and every
+/// other key unchanged, so the noise realisation is the same.
+pub fn reference_table(table: &toml::Table) -> Result<toml::Table, String> {
+    let mut t = table.clone();
+    set_dotted(&mut t, "disturbance.case", toml::Value::Integer(0))?;
+    if let Some(toml::Value::Table(d)) = t.get_mut("disturbance") {
+        d.remove("window");
+    }
+    Ok(t)
 }
 
 /// FNV-1a 64-bit hash of `bytes` (identity of a plan, not security).
@@ -406,12 +450,26 @@ impl Plan {
             .decisive
             .clone()
             .unwrap_or_else(|| "window_rms_error".into());
-        if !METRICS.contains(&decisive.as_str()) {
+        let allowed: Vec<&str> = METRICS
+            .iter()
+            .chain(if s.attributable {
+                &ATTRIBUTABLE_METRICS[..]
+            } else {
+                &[]
+            })
+            .copied()
+            .collect();
+        if !allowed.contains(&decisive.as_str()) {
+            let hint = if ATTRIBUTABLE_METRICS.contains(&decisive.as_str()) {
+                " (the attributable metrics need `attributable = true`)"
+            } else {
+                ""
+            };
             return Err(e(
                 "sweep.decisive",
                 format!(
-                    "`{decisive}` is not a metric; allowed: {}",
-                    METRICS.join(", ")
+                    "`{decisive}` is not a metric of this plan{hint}; allowed: {}",
+                    allowed.join(", ")
                 ),
             ));
         }
@@ -533,6 +591,7 @@ impl Plan {
             decisive,
             decisive_joint,
             factors,
+            attributable: s.attributable,
         };
         let cells = spec
             .factors
@@ -586,6 +645,10 @@ impl Plan {
             } else {
                 dist.window()
             });
+            if plan.spec.attributable {
+                let r = reference_table(&t).map_err(&ce)?;
+                scenario_of(&r).map_err(|m| ce(format!("its reference (disturbance off): {m}")))?;
+            }
             let mut probe = scn.clone();
             probe.duration = 2.0 * scn.control_dt;
             for c in &plan.spec.controllers {
@@ -660,6 +723,7 @@ mod tests {
             seeds: vec![1],
             decisive: "rms_error".into(),
             decisive_joint: JointSel::Max,
+            attributable: false,
             factors: vec![
                 Factor {
                     key: "a".into(),

@@ -170,6 +170,10 @@ pub fn forest_row(c: &Comparison) -> ForestRow {
     }
 }
 
+/// Experiment sections placed right after a claim's evidence section (claim id, title prefixes).
+pub const RELATED_SECTIONS: [(&str, &[&str]); 1] =
+    [("C2", &["The loop picture", "Where C2 holds"])];
+
 /// Axis label of [`forest_row`]'s values.
 pub const FOREST_AXIS: &str =
     "paired relative difference (candidate − baseline) / scale, % — negative: candidate better";
@@ -335,6 +339,18 @@ impl Report {
                 sec.figures.push(name);
             }
             sections.push(sec);
+            // Sections that explain this claim follow its evidence (e.g. the loop picture and
+            // the sensitivity maps next to C2).
+            for (id, prefixes) in RELATED_SECTIONS {
+                if c.id == id {
+                    let (moved, rest): (Vec<Section>, Vec<Section>) =
+                        std::mem::take(&mut r.sections)
+                            .into_iter()
+                            .partition(|s| prefixes.iter().any(|p| s.title.starts_with(p)));
+                    r.sections = rest;
+                    sections.extend(moved);
+                }
+            }
         }
         sections.extend(std::mem::take(&mut r.sections));
         r.sections = sections;
@@ -542,6 +558,13 @@ mod tests {
     fn claim_views_add_forest_plots_and_evidence_sections_before_the_experiments() {
         let mut r = sample_report();
         r.summary.claims.push(claim_with_two_comparisons());
+        r.sections.insert(
+            0,
+            Section {
+                title: "The loop picture — t".into(),
+                ..Section::default()
+            },
+        );
         let v = r.with_claim_views().unwrap();
         let names: Vec<&str> = v.figures.iter().map(|f| f.name.as_str()).collect();
         assert!(
@@ -552,6 +575,19 @@ mod tests {
         assert!(titles[0].starts_with("Headlines"));
         assert!(titles.iter().any(|t| t.starts_with("C2 — evidence")));
         assert_eq!(*titles.last().unwrap(), "S", "experiment sections follow");
+        let c2 = titles
+            .iter()
+            .position(|t| t.starts_with("C2 — evidence"))
+            .unwrap();
+        assert_eq!(
+            titles[c2 + 1],
+            "The loop picture — t",
+            "moved next to C2: {titles:?}"
+        );
+        assert_eq!(
+            titles.iter().filter(|t| t.starts_with("The loop")).count(),
+            1
+        );
         let c2 = v.figures.iter().find(|f| f.name == "forest_c2").unwrap();
         assert_eq!(c2.svg.matches("<circle").count(), 2);
         let files = r.render().unwrap();

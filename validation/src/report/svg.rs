@@ -333,8 +333,31 @@ impl LineChart {
                 .unwrap_or(0) as f64;
             let lw = 34.0 + 6.2 * longest;
             let lh = 6.0 + 15.0 * self.series.len() as f64;
-            let lx = MARGIN_L + pw - lw - 6.0;
-            let ly = MARGIN_T + 6.0;
+            // The corner whose box covers the fewest drawn points (ties: top right, top left,
+            // bottom right, bottom left), so the legend hides as little data as possible.
+            let corners = [
+                (MARGIN_L + pw - lw - 6.0, MARGIN_T + 6.0),
+                (MARGIN_L + 6.0, MARGIN_T + 6.0),
+                (MARGIN_L + pw - lw - 6.0, MARGIN_T + ph - lh - 6.0),
+                (MARGIN_L + 6.0, MARGIN_T + ph - lh - 6.0),
+            ];
+            let mut hidden = [0usize; 4];
+            for s in &self.series {
+                for k in decimate(&s.x, &s.y, x0, x1, pw as usize) {
+                    let (x, y) = (s.x[k], s.y[k]);
+                    if !(x.is_finite() && y.is_finite()) {
+                        continue;
+                    }
+                    let (u, v) = (px(x), py(y));
+                    for (h, &(cx, cy)) in hidden.iter_mut().zip(&corners) {
+                        if u >= cx && u <= cx + lw && v >= cy && v <= cy + lh {
+                            *h += 1;
+                        }
+                    }
+                }
+            }
+            let best = (0..4).min_by_key(|&i| (hidden[i], i)).unwrap_or(0);
+            let (lx, ly) = corners[best];
             let _ = write!(
                 out,
                 r##"<rect x="{lx:.2}" y="{ly:.2}" width="{lw:.2}" height="{lh:.2}" fill="white" fill-opacity="0.85" stroke="#aaa"/>"##
@@ -653,6 +676,41 @@ mod tests {
             .render("d")
             .is_err());
         assert!(Figure::new("none", vec![], 1).render("e").is_err());
+    }
+
+    #[test]
+    fn legend_moves_to_the_emptiest_corner() {
+        // Data fill the top right (a rising line ending high on the right) and nothing in the
+        // bottom right: the legend goes to a corner other than the default top right.
+        let x: Vec<f64> = (0..200).map(|k| k as f64 / 199.0).collect();
+        let y: Vec<f64> = x.iter().map(|t| if *t > 0.5 { 1.0 } else { 0.0 }).collect();
+        let svg = LineChart::new("t", "x", "y")
+            .with(Series::new("a long series name", x, y))
+            .render("l")
+            .unwrap();
+        let legend = svg.split(r##"fill-opacity="0.85""##).next().unwrap();
+        let rect = legend.rsplit("<rect ").next().unwrap();
+        let xpos: f64 = rect
+            .split("x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let ypos: f64 = rect
+            .split("y=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        // Top right is covered by y = 1 for x > 0.5; bottom left by y = 0 for x < 0.5: the
+        // legend must take top left or bottom right, and ties prefer top left (index 1).
+        assert!(xpos < 200.0 && ypos < 60.0, "legend at ({xpos}, {ypos})");
     }
 
     #[test]

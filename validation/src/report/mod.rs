@@ -220,8 +220,11 @@ impl Report {
     /// claim a section "Cx — evidence" with its rule, evidence, every comparison in a table and a
     /// forest plot of them (`forest_cx`) — placed before the experiment sections.
     ///
+    /// A forest plot whose rows fail [`ForestPlot::check`] is left out and its section says why
+    /// (the report is still written).
+    ///
     /// # Errors
-    /// A forest plot whose rows fail [`ForestPlot::check`].
+    /// None today; the `Result` keeps room for derived views that can fail.
     pub fn with_claim_views(&self) -> Result<Report> {
         let mut r = self.clone();
         let mut sections = Vec::new();
@@ -250,13 +253,21 @@ impl Report {
                 rows: heads,
                 decimals: 1,
             }
-            .render()?;
-            r.figures.push(NamedFigure {
-                name: "forest_headlines".into(),
-                caption: "Forest plot of the claims' decisive paired comparisons.".into(),
-                svg,
-            });
-            overview.figures.push("forest_headlines".into());
+            .render();
+            match svg {
+                Ok(svg) => {
+                    r.figures.push(NamedFigure {
+                        name: "forest_headlines".into(),
+                        caption: "Forest plot of the claims' decisive paired comparisons.".into(),
+                        svg,
+                    });
+                    overview.figures.push("forest_headlines".into());
+                }
+                // A bad row costs the plot, not the report: the reason is printed instead.
+                Err(e) => overview
+                    .paragraphs
+                    .push(format!("Forest plot omitted: {e}")),
+            }
         }
         sections.push(overview);
         for c in &self.summary.claims {
@@ -327,16 +338,21 @@ impl Report {
                     rows,
                     decimals: 1,
                 }
-                .render()?;
-                r.figures.push(NamedFigure {
-                    name: name.clone(),
-                    caption: format!(
-                        "{}: every paired comparison, median and rule interval.",
-                        c.id
-                    ),
-                    svg,
-                });
-                sec.figures.push(name);
+                .render();
+                match svg {
+                    Ok(svg) => {
+                        r.figures.push(NamedFigure {
+                            name: name.clone(),
+                            caption: format!(
+                                "{}: every paired comparison, median and rule interval.",
+                                c.id
+                            ),
+                            svg,
+                        });
+                        sec.figures.push(name);
+                    }
+                    Err(e) => sec.paragraphs.push(format!("Forest plot omitted: {e}")),
+                }
             }
             sections.push(sec);
             // Sections that explain this claim follow its evidence (e.g. the loop picture and
@@ -552,6 +568,34 @@ mod tests {
         );
         let none = ClaimResult::not_measured("C4", claim_text("C4"), "x");
         assert!(headline(&none).is_none());
+    }
+
+    #[test]
+    fn a_bad_comparison_costs_its_forest_plot_not_the_report() {
+        let mut c = claim_with_two_comparisons();
+        c.comparisons[0].result.median_improvement = f64::NAN;
+        let mut r = sample_report();
+        r.summary.claims.push(c);
+        let v = r.with_claim_views().unwrap();
+        let sec = v
+            .sections
+            .iter()
+            .find(|s| s.title.starts_with("C2 — evidence"))
+            .unwrap();
+        assert!(
+            sec.paragraphs
+                .iter()
+                .any(|p| p.starts_with("Forest plot omitted: ") && p.contains("median NaN")),
+            "{:?}",
+            sec.paragraphs
+        );
+        assert!(!v.figures.iter().any(|f| f.name == "forest_c2"));
+        // The headline skips the non-finite comparison and takes the finite one.
+        assert_eq!(
+            headline(&v.summary.claims[1]).unwrap().1.label(),
+            "case = 2"
+        );
+        assert!(r.render().is_ok());
     }
 
     #[test]

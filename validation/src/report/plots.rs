@@ -94,6 +94,44 @@ impl Heatmap {
         Ok(())
     }
 
+    /// Width and height of the rendered SVG, px.
+    pub fn size(&self) -> (f64, f64) {
+        let (cw, ch, left, top) = (92.0, 34.0, 130.0, 84.0);
+        (
+            (left + cw * self.cols.len() as f64 + 20.0).max(560.0),
+            top + ch * self.rows.len() as f64 + 40.0,
+        )
+    }
+
+    /// Several heatmaps side by side in one SVG document (each keeps its own colour scale).
+    ///
+    /// # Errors
+    /// No maps, or any map's own error.
+    pub fn side_by_side(maps: &[Heatmap]) -> Result<String> {
+        if maps.is_empty() {
+            return Err(bad("heatmap row", "no heatmaps".into()));
+        }
+        let mut x = 0.0;
+        let mut h: f64 = 0.0;
+        let mut inner = String::new();
+        for m in maps {
+            let svg = m.render()?;
+            let (w, hh) = m.size();
+            // A nested <svg> placed at x: the document's own root, offset.
+            inner.push_str(&svg.trim_end().replacen(
+                "<svg ",
+                &format!("<svg x=\"{x}\" y=\"0\" "),
+                1,
+            ));
+            x += w;
+            h = h.max(hh);
+        }
+        Ok(format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{x}" height="{h}" viewBox="0 0 {x} {h}">{inner}</svg>
+"#
+        ))
+    }
+
     /// The heatmap as a standalone SVG document.
     ///
     /// # Errors
@@ -101,8 +139,7 @@ impl Heatmap {
     pub fn render(&self) -> Result<String> {
         self.check()?;
         let (cw, ch, left, top) = (92.0, 34.0, 130.0, 84.0);
-        let w = (left + cw * self.cols.len() as f64 + 20.0).max(560.0);
-        let h = top + ch * self.rows.len() as f64 + 40.0;
+        let (w, h) = self.size();
         let vmax = self
             .values
             .iter()
@@ -478,6 +515,19 @@ mod tests {
         // All cells without a value: still renders, every cell marked.
         let svg = map(vec![vec![f64::NAN; 2]; 2]).render().unwrap();
         assert_eq!(svg.matches(">n/a<").count(), 4);
+    }
+
+    #[test]
+    fn heatmaps_side_by_side_are_offset_and_checked() {
+        let a = map(vec![vec![1.0, -1.0]; 2]);
+        let svg = Heatmap::side_by_side(&[a.clone(), a.clone()]).unwrap();
+        assert_eq!(svg.matches("<svg").count(), 3);
+        assert!(svg.contains(r#"<svg x="0" y="0" "#) && svg.contains(r#"<svg x="560" y="0" "#));
+        assert!(svg.contains(r#"width="1120""#));
+        assert!(Heatmap::side_by_side(&[]).is_err());
+        let mut bad = a;
+        bad.values.pop();
+        assert!(Heatmap::side_by_side(&[map(vec![vec![0.0; 2]; 2]), bad]).is_err());
     }
 
     #[test]

@@ -367,7 +367,10 @@ pub fn boundary_sentence(
             .sum()
     };
     let (wins, losses) = (count(1), count(-1));
-    let tail = format!(" ({wins} of {total} cells better, {losses} worse, the rest undecided)");
+    let tail = format!(
+        " ({wins} of {total} cells better, {losses} worse, {} undecided)",
+        total - wins - losses
+    );
     if wins == 0 {
         return format!("{reading} beats raw nowhere on this grid{tail}.");
     }
@@ -391,16 +394,25 @@ pub fn boundary_sentence(
 pub fn maps_part() -> Result<Part> {
     let rule = IntervalRule::V2;
     let mut part = Part::default();
-    let mut sec = Section {
+    let mut intro = Section {
         title: "Where C2 holds — sensitivity maps (shipped sweeps)".into(),
         ..Section::default()
     };
-    sec.paragraphs.push(format!(
+    intro.paragraphs.push(format!(
         "Each cell: the median over seeds of (reading − raw) of the disturbance-attributable window error — the case's window RMS tracking error minus that of the same seed's reference run with the disturbance off (same noise realisation), max over joints, in mrad; negative = the reading's disturbance-attributable error is smaller. * = better under the decision rule: {}. The maps are shipped with their results (validation/sweeps/results/*.csv) and are not recomputed by bks validate; each is re-run with one command, `bks sweep validation/sweeps/<plan>.toml --out DIR`, whose paired.csv replaces the shipped file.",
         rule.describe()
     ));
+    intro.paragraphs.push("Caveat: the comparison is against raw only; whether a win is due to BKS or to the lag handling alone is the question of the per-loop comparisons against the non-BKS controls (boxcar, lsq-predict) in C2's evidence. Where the noise dominates the window error, raw's attributable error can be close to 0 (the disturbance is masked), and a cell's relative effect is then measured against a tiny baseline.".into());
+    part.sections.push(intro);
     let mut boundary = serde_json::Map::new();
     for m in &SHIPPED {
+        let mut sec = Section {
+            title: format!(
+                "Where C2 holds — {} × {} ({}; plan {}.toml)",
+                m.row_name, m.col_name, m.fixed, m.stem
+            ),
+            ..Section::default()
+        };
         let grids = parse_paired_csv(m.stem, m.csv, m.row_key, m.col_key)?;
         if grids.is_empty() {
             sec.paragraphs.push(format!(
@@ -419,10 +431,9 @@ pub fn maps_part() -> Result<Part> {
                 continue;
             }
             let sentence = boundary_sentence(reading, &mine, m.row_name, m.col_name, &rule);
-            sec.paragraphs
-                .push(format!("{} ({}): {sentence}", m.stem, m.fixed));
+            sec.paragraphs.push(sentence.clone());
             sentences.insert(reading.to_string(), sentence.into());
-            let panels: Vec<(String, String)> = mine
+            let panels: Vec<Heatmap> = mine
                 .iter()
                 .map(|(lp, g)| {
                     let values: Vec<Vec<f64>> = g
@@ -443,10 +454,10 @@ pub fn maps_part() -> Result<Part> {
                                 .collect()
                         })
                         .collect();
-                    let h = Heatmap {
+                    Heatmap {
                         title: format!("{reading} − raw, loop = {lp}"),
                         subtitle: format!(
-                            "attributable window error, median paired difference [mrad]; {}",
+                            "attributable window error, median paired diff. [mrad]; {}",
                             m.fixed
                         ),
                         row_key: m.row_key.into(),
@@ -456,28 +467,29 @@ pub fn maps_part() -> Result<Part> {
                         values,
                         marks,
                         decimals: 2,
-                    };
-                    Ok((lp.clone(), h.render()?))
+                    }
                 })
-                .collect::<Result<_>>()?;
-            for (lp, svg) in panels {
-                let name = format!("map_{}_{}_{}", &m.stem[4..], reading, lp).replace('-', "_");
-                sec.figures.push(name.clone());
-                part.figures.push(NamedFigure {
-                    name,
-                    caption: format!(
-                        "{reading} vs raw, {lp} loop: attributable C2 window error over {} × {} ({}).",
-                        m.row_key, m.col_key, m.fixed
-                    ),
-                    svg,
-                });
-            }
+                .collect();
+            let svg = Heatmap::side_by_side(&panels)?;
+            let name = format!("map_{}_{}", &m.stem[4..], reading).replace('-', "_");
+            sec.figures.push(name.clone());
+            part.figures.push(NamedFigure {
+                name,
+                caption: format!(
+                    "{reading} vs raw, loops {} (left to right): attributable C2 window error over {} × {} ({}); * = better under the rule; each panel has its own colour scale.",
+                    mine.iter().map(|(l, _)| l.as_str()).collect::<Vec<_>>().join(", "),
+                    m.row_key,
+                    m.col_key,
+                    m.fixed
+                ),
+                svg,
+            });
         }
         boundary.insert(m.stem.to_string(), serde_json::Value::Object(sentences));
+        part.sections.push(sec);
     }
     part.metrics
         .insert("maps_boundary".into(), serde_json::Value::Object(boundary));
-    part.sections.push(sec);
     Ok(part)
 }
 
@@ -653,7 +665,7 @@ mod tests {
         );
         assert_eq!(
             sentence(&csv),
-            "bks-smooth beats raw only when loop = direct: s ≥ 0.5 with σ ≥ 0.001 (4 of 18 cells better, 3 worse, the rest undecided)."
+            "bks-smooth beats raw only when loop = direct: s ≥ 0.5 with σ ≥ 0.001 (4 of 18 cells better, 3 worse, 11 undecided)."
         );
         // Two row groups with different column sets, one interior run.
         let csv = synthetic(
@@ -662,7 +674,7 @@ mod tests {
         );
         assert_eq!(
             sentence(&csv),
-            "bks-smooth beats raw only when loop = paper: s = 0.3 with σ = 0.001; or s = 0.7 (4 of 18 cells better, 0 worse, the rest undecided)."
+            "bks-smooth beats raw only when loop = paper: s = 0.3 with σ = 0.001; or s = 0.7 (4 of 18 cells better, 0 worse, 14 undecided)."
         );
     }
 
@@ -671,7 +683,7 @@ mod tests {
         let none = synthetic(&|_, _, _| false, &|_, _, _| true);
         assert_eq!(
             sentence(&none),
-            "bks-smooth beats raw nowhere on this grid (0 of 18 cells better, 18 worse, the rest undecided)."
+            "bks-smooth beats raw nowhere on this grid (0 of 18 cells better, 18 worse, 0 undecided)."
         );
         let all = synthetic(&|_, _, _| true, &|_, _, _| false);
         assert!(

@@ -163,9 +163,9 @@ pub fn forest_row(c: &Comparison) -> ForestRow {
     };
     ForestRow {
         label,
-        median: -100.0 * r.median_improvement,
-        lo: Some(-100.0 * r.improvement_high),
-        hi: Some(-100.0 * r.improvement_low),
+        median: -100.0 * r.median_improvement + 0.0,
+        lo: Some(-100.0 * r.improvement_high + 0.0),
+        hi: Some(-100.0 * r.improvement_low + 0.0),
         n: r.n,
     }
 }
@@ -301,11 +301,12 @@ impl Report {
                         p.n.to_string(),
                         format!("{:.4e}", p.candidate_median),
                         format!("{:.4e}", p.baseline_median),
-                        format!("{:+.1}", -100.0 * p.median_improvement),
+                        // `+ 0.0` turns −0 into 0.
+                        format!("{:+.1}", -100.0 * p.median_improvement + 0.0),
                         format!(
                             "[{:+.1}, {:+.1}]",
-                            -100.0 * p.improvement_high,
-                            -100.0 * p.improvement_low
+                            -100.0 * p.improvement_high + 0.0,
+                            -100.0 * p.improvement_low + 0.0
                         ),
                     ]);
                 }

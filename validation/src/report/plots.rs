@@ -226,6 +226,9 @@ impl Heatmap {
     }
 }
 
+/// Longest row label drawn in a forest plot, characters (longer labels end in `…`).
+pub const LABEL_CHARS: usize = 66;
+
 /// One row of a forest plot: a paired comparison's point value and interval.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForestRow {
@@ -310,8 +313,10 @@ impl ForestPlot {
             .map(|r| r.label.chars().count())
             .max()
             .unwrap_or(0)
-            .min(70) as f64;
-        let left = 16.0 + 6.3 * longest;
+            .min(LABEL_CHARS) as f64;
+        // 7 px per character bounds a 12-px sans-serif label (measured in Chromium: the
+        // longest labels of a real report were cut at 6.3 px per character).
+        let left = 16.0 + 7.0 * longest;
         let (pw, right, top, rh) = (340.0, 210.0, 40.0, 22.0);
         let w = left + pw + right;
         let h = top + rh * self.rows.len() as f64 + 48.0;
@@ -372,8 +377,8 @@ impl ForestPlot {
                     y - rh / 2.0
                 );
             }
-            let mut label: String = r.label.chars().take(70).collect();
-            if r.label.chars().count() > 70 {
+            let mut label: String = r.label.chars().take(LABEL_CHARS - 1).collect();
+            if r.label.chars().count() > LABEL_CHARS - 1 {
                 label.push('…');
             }
             let _ = write!(

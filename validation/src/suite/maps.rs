@@ -548,7 +548,13 @@ pub fn loop_picture() -> Result<Part> {
                 .zip(&a.magnitude)
                 .min_by(|p, q| (p.0.ln().abs()).total_cmp(&q.0.ln().abs()))
                 .map_or(f64::NAN, |(_, m)| *m);
-            let mut s = Series::new(name, x, y);
+            // An unstable linearised loop has no steady-state response: say so in the legend.
+            let legend = if a.stable {
+                name.to_string()
+            } else {
+                format!("{name} (UNSTABLE linear loop)")
+            };
+            let mut s = Series::new(legend, x, y);
             if name == "boxcar" || name == "lsq-predict" {
                 s = s.dashed();
             }
@@ -557,9 +563,14 @@ pub fn loop_picture() -> Result<Part> {
                 lk.name().into(),
                 name.into(),
                 format!("{:.4}", a.dc_gain_estimate_error_to_error),
+                // `+ 0.0` turns a negative zero into 0.00.
                 a.group_delay_samples
-                    .map_or("—".into(), |g| format!("{g:.2}")),
-                format!("{:.6}", a.spectral_radius),
+                    .map_or("—".into(), |g| format!("{:.2}", g + 0.0)),
+                format!(
+                    "{:.6}{}",
+                    a.spectral_radius,
+                    if a.stable { "" } else { " (UNSTABLE)" }
+                ),
                 format!("{at1:.3e}"),
             ]);
             dc.insert((lk.name(), name), a.dc_gain_estimate_error_to_error);
@@ -594,6 +605,19 @@ pub fn loop_picture() -> Result<Part> {
         gp / gd,
         gp / gd
     );
+    let unstable: Vec<String> = metrics
+        .iter()
+        .filter(|(_, v)| v["spectral_radius"].as_f64().is_some_and(|r| r >= 1.0))
+        .map(|(k, _)| k.clone())
+        .collect();
+    let sentence = if unstable.is_empty() {
+        sentence
+    } else {
+        format!(
+            "{sentence} The linearised loop is unstable (spectral radius ≥ 1) for {}; its |E/D| curve is not a steady-state response.",
+            unstable.join(", ")
+        )
+    };
     part.metrics.insert(
         "loop_picture".into(),
         serde_json::json!({"per_loop_estimator": metrics, "sentence": sentence}),

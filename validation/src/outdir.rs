@@ -263,6 +263,26 @@ fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
     }
 }
 
+/// `flock(fd, LOCK_EX | LOCK_NB)`: an exclusive advisory lock on an open file or directory,
+/// released when the file is closed. `Ok(false)` if another process holds it. (std's
+/// `File::try_lock` does the same from Rust 1.89; the workspace's MSRV is 1.85.)
+#[allow(unsafe_code)]
+pub fn try_lock_exclusive(file: &std::fs::File) -> std::io::Result<bool> {
+    use std::os::unix::io::AsRawFd;
+    // SAFETY: the descriptor is open for the lifetime of `file`, which outlives the call;
+    // flock takes no pointers.
+    let r = unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+    if r == 0 {
+        return Ok(true);
+    }
+    let e = std::io::Error::last_os_error();
+    if e.raw_os_error() == Some(libc::EWOULDBLOCK) {
+        Ok(false)
+    } else {
+        Err(e)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

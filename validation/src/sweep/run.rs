@@ -150,15 +150,11 @@ pub fn run(
     };
     std::fs::create_dir_all(out).map_err(at_out)?;
     let lock = std::fs::File::open(out).map_err(at_out)?;
-    match lock.try_lock() {
-        Ok(()) => {}
-        Err(std::fs::TryLockError::WouldBlock) => {
-            return Err(sweep_err(
-                format!("--out {}", out.display()),
-                "another bks sweep is writing to this directory (its lock is held); wait for it to finish or choose another directory",
-            ))
-        }
-        Err(std::fs::TryLockError::Error(e)) => return Err(at_out(e)),
+    if !crate::outdir::try_lock_exclusive(&lock).map_err(at_out)? {
+        return Err(sweep_err(
+            format!("--out {}", out.display()),
+            "another bks sweep is writing to this directory (its lock is held); wait for it to finish or choose another directory",
+        ));
     }
     let existing = check_out_dir(out, plan, shard, resume)?;
     if !existing {

@@ -195,6 +195,11 @@ impl Disturbance {
         self.case
     }
 
+    /// Number of disturbed joints (the first ones; 0 for case 0).
+    pub fn joints(&self) -> usize {
+        self.joints
+    }
+
     /// The window [t0, t1] in s where the disturbance can be nonzero (empty for case 0).
     pub fn window(&self) -> [f64; 2] {
         [self.t0, self.t1]

@@ -182,6 +182,13 @@ impl SettlingBand {
         abs: 1e-4,
     };
 
+    /// The start-up band of claim C3 (issue 15): 10 % of the initial error with a 1e-4 floor
+    /// (the floor keeps a run that starts on the reference from needing |e| = 0).
+    pub const TEN_PERCENT: SettlingBand = SettlingBand {
+        rel: 0.10,
+        abs: 1e-4,
+    };
+
     /// A band; errors unless `rel`, `abs` are finite, ≥ 0 and not both 0.
     pub fn new(rel: f64, abs: f64) -> Result<Self> {
         for (name, v) in [("settling rel", rel), ("settling abs", abs)] {
@@ -239,6 +246,30 @@ pub fn convergence_time(t: &[f64], e: &[f64], w: Window, rel: f64) -> Result<Opt
     Ok(r.clone()
         .find(|&k| e[k].abs() <= b)
         .map(|k| t[k] - t[r.start]))
+}
+
+/// Overshoot of the start-up transient in the search window `w`: how far the error swings
+/// past zero, to the side opposite its initial value, max_{t ∈ w} max(0, −sign(e₀)·e(t)), e₀ the
+/// error at the window's first sample (the classic step-response overshoot, in signal units; a
+/// monotone decay has none). With e₀ = 0 every excursion counts: max |e|.
+///
+/// # Errors
+/// An empty window; non-finite samples; bad time grid.
+pub fn overshoot(t: &[f64], e: &[f64], w: Window) -> Result<f64> {
+    check_time(t)?;
+    check_signal("tracking error", t, e)?;
+    let r = w.range(t)?;
+    let e0 = e[r.start];
+    let side = if e0 > 0.0 {
+        -1.0
+    } else if e0 < 0.0 {
+        1.0
+    } else {
+        0.0
+    };
+    Ok(e[r].iter().fold(0.0, |m: f64, &v| {
+        m.max(if side == 0.0 { v.abs() } else { side * v })
+    }))
 }
 
 /// The windows the per-joint metrics use.
@@ -435,6 +466,35 @@ mod tests {
             .unwrap();
         let exact = tau * 50f64.ln();
         assert!((ts - exact).abs() <= 2.0 * dt, "{ts} vs {exact}");
+    }
+
+    #[test]
+    fn overshoot_is_the_swing_past_zero() {
+        // e = 0.05 → 0 linearly over 0.1 s, then a swing to −0.02 and back: overshoot 20 mrad
+        // (not the initial 50 mrad); the mirror image gives the same; a monotone decay none.
+        let t = grid(1001, 1e-3);
+        let e: Vec<f64> = t
+            .iter()
+            .map(|&x| {
+                if x <= 0.1 {
+                    0.05 * (1.0 - x / 0.1)
+                } else {
+                    -0.02 * (std::f64::consts::PI * (x - 0.1) / 0.4).sin().max(0.0)
+                }
+            })
+            .collect();
+        let w = Window::new(0.0, 1.0).unwrap();
+        let o = overshoot(&t, &e, w).unwrap();
+        assert!((o - 0.02).abs() < 1e-6, "{o}");
+        let neg: Vec<f64> = e.iter().map(|v| -v).collect();
+        assert_eq!(overshoot(&t, &neg, w).unwrap(), o);
+        let decay: Vec<f64> = t.iter().map(|x| 0.05 * (-x / 0.1).exp()).collect();
+        assert_eq!(overshoot(&t, &decay, w).unwrap(), 0.0);
+        // e0 = 0: any excursion.
+        let mut z = e.clone();
+        z[0] = 0.0;
+        assert!((overshoot(&t, &z, w).unwrap() - 0.05 * 0.99).abs() < 1e-12);
+        assert!(overshoot(&t, &e, Window::new(5.0, 6.0).unwrap()).is_err());
     }
 
     #[test]

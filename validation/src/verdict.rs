@@ -354,8 +354,25 @@ pub struct Comparison {
     pub factors: Vec<(String, String)>,
     /// What was compared, e.g. `window RMS error, bks-smooth vs raw`.
     pub metric: String,
-    /// The result.
+    /// The result. For a comparison built with [`Comparison::with_interval`], `result.outcome`
+    /// is the [`IntervalRule`]'s outcome (the one that decides) and the other fields are the
+    /// descriptive relative-improvement numbers of [`compare_paired`].
     pub result: PairedComparison,
+    /// The validation-v2 interval result (median paired difference, its bootstrap interval, n)
+    /// when the comparison was decided by an [`IntervalRule`]; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interval: Option<IntervalComparison>,
+}
+
+/// FNV-1a (64 bit) of `text`: the bootstrap seed of a comparison, derived from its label so
+/// that `summary.json` is a pure function of the inputs (no run-order or platform dependence).
+pub fn label_seed(text: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }
 
 impl Comparison {
@@ -374,7 +391,38 @@ impl Comparison {
                 .collect(),
             metric: metric.into(),
             result: compare_paired(candidate, baseline, rule)?,
+            interval: None,
         })
+    }
+
+    /// Builds a comparison decided by the interval rule `rule` ([`compare_paired_ci`]), the
+    /// bootstrap seeded with [`label_seed`] of `label | metric`.
+    ///
+    /// # Errors
+    /// As [`compare_paired_ci`].
+    pub fn with_interval(
+        factors: &[(&str, &str)],
+        metric: &str,
+        candidate: &[f64],
+        baseline: &[f64],
+        rule: IntervalRule,
+    ) -> Result<Self> {
+        let mut c = Self::new(
+            factors,
+            metric,
+            candidate,
+            baseline,
+            DecisionRule::CLOSED_LOOP,
+        )?;
+        let iv = compare_paired_ci(
+            candidate,
+            baseline,
+            rule,
+            label_seed(&format!("{} | {metric}", c.label())),
+        )?;
+        c.result.outcome = iv.outcome;
+        c.interval = Some(iv);
+        Ok(c)
     }
 
     /// `k1 = v1, k2 = v2`.

@@ -118,6 +118,24 @@ impl Plant {
         &self.disturbance
     }
 
+    /// Replaces the external disturbance case (the vibration noise is kept). Used to fork a
+    /// case run from a reference run at a time before the case's window opens: τ_d = 0 for
+    /// t ≤ t0 (module `disturbance`), so the forked run equals the run from scratch.
+    ///
+    /// # Errors
+    /// [`Error::WrongLength`] if `disturbance` drives more joints than the plant has.
+    pub fn set_disturbance(&mut self, disturbance: Disturbance) -> Result<(), Error> {
+        if disturbance.joints() > self.dof() {
+            return Err(Error::WrongLength {
+                what: "disturbance joints (at most the DOF)",
+                expected: self.dof(),
+                got: disturbance.joints(),
+            });
+        }
+        self.disturbance = disturbance;
+        Ok(())
+    }
+
     /// The vibration noise, if on.
     pub fn vibration(&self) -> Option<&VibrationNoise> {
         self.vibration.as_ref()

@@ -179,6 +179,21 @@ impl Simulator {
         &self.plant
     }
 
+    /// Replaces the plant's external disturbance from now on ([`Plant::set_disturbance`]): the
+    /// fork of a reference run into a case run (same seed, same noise realisation, same state,
+    /// recording and RNG streams up to this step). Exactly equal to running the case from
+    /// t = 0 when called at a step k with k·dt_c ≤ t0 of the new case (τ_d vanishes for
+    /// t ≤ t0, so the steps before are identical).
+    ///
+    /// # Errors
+    /// As [`Plant::set_disturbance`].
+    pub fn set_disturbance(
+        &mut self,
+        disturbance: crate::disturbance::Disturbance,
+    ) -> Result<(), Error> {
+        self.plant.set_disturbance(disturbance)
+    }
+
     /// The configuration.
     pub fn config(&self) -> &SimConfig {
         &self.cfg

@@ -24,6 +24,11 @@ pub struct Args {
     /// Raise the bound on --seeds to its large value (README "Limits").
     #[arg(long)]
     pub allow_large: bool,
+    /// Self-test of the manipulator analysis (C2, C3, C8) on a synthetic closed loop whose
+    /// answer is known: must-win (every claim holds), must-lose (none holds), lag-only (C2 holds
+    /// only for bks-predict in the direct loop, from lag removal). Other claims: not measured.
+    #[arg(long, value_name = "MODE")]
+    pub synthetic: Option<String>,
     /// Print exactly one JSON object on stdout (the summary, plus `out` and `wall_time_s`).
     #[arg(long)]
     pub json: bool,
@@ -45,6 +50,15 @@ pub fn run(args: &Args) -> Result<()> {
             "each seed runs the robustness simulations once",
         )?;
         cfg.seeds = n;
+    }
+    if let Some(m) = &args.synthetic {
+        match suite::synthetic::Mode::parse(m) {
+            Some(mode) => cfg.synthetic = Some(mode),
+            None => bail!(
+                "--synthetic {m}: allowed: {}",
+                suite::synthetic::Mode::NAMES.join(", ")
+            ),
+        }
     }
     // Refuse a bad --out and prove the location writable before the suite runs.
     let out = crate::outdir::OutDir::prepare(&args.out)?;

@@ -19,6 +19,7 @@ pub mod operators;
 pub mod puma;
 pub mod record;
 pub mod servo;
+pub mod synthetic;
 
 /// How much to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,8 +28,14 @@ pub struct SuiteConfig {
     pub quick: bool,
     /// Monte Carlo seeds for the robustness runs.
     pub seeds: usize,
-    /// Seeds per closed-loop comparison (cases × controllers).
+    /// Paired seeds per main closed-loop cell (controller × loop × case × noise): the n of
+    /// every C2/C3 comparison (issue 15: ≥ 20 in the full run, ≥ 5 with `--quick`).
     pub comparison_seeds: usize,
+    /// Seeds of the context controllers (`pd`, `tdo-smc`, `ndob`; tables only).
+    pub context_seeds: usize,
+    /// Run the manipulator analysis on a synthetic loop with a known answer instead of the
+    /// suite (`bks validate --synthetic MODE`; the other claims are "not measured").
+    pub synthetic: Option<synthetic::Mode>,
     /// Noise seeds of the servo-joint C5 Monte Carlo (one servo run costs about 1 s: its
     /// band-limited noise is a long multisine evaluated at every RK4 stage).
     pub servo_seeds: usize,
@@ -43,7 +50,9 @@ impl SuiteConfig {
             Self {
                 quick,
                 seeds: 8,
-                comparison_seeds: 1,
+                comparison_seeds: 5,
+                context_seeds: 1,
+                synthetic: None,
                 servo_seeds: 2,
                 progress: Progress::Auto,
             }
@@ -51,7 +60,9 @@ impl SuiteConfig {
             Self {
                 quick,
                 seeds: 50,
-                comparison_seeds: 2,
+                comparison_seeds: 20,
+                context_seeds: 5,
+                synthetic: None,
                 servo_seeds: 10,
                 progress: Progress::Auto,
             }
@@ -108,17 +119,27 @@ pub fn manipulator_plan(cfg: &SuiteConfig) -> manipulator::Plan {
     use manipulator::*;
     manipulator::Plan {
         cases: vec![1, 2, 3, 4],
-        controllers: vec![PD, RAW, BKS_SMOOTH, BKS_ADAPTIVE, TDO_SMC, NDOB],
+        controllers: vec![
+            RAW,
+            BKS_SMOOTH,
+            BKS_PREDICT,
+            BKS_ADAPTIVE,
+            BKS_COMPOSITE,
+            BOXCAR,
+            LSQ_PREDICT,
+        ],
+        loops: LOOPS.to_vec(),
+        context: vec![PD, TDO_SMC, NDOB],
+        context_seeds: crate::montecarlo::seeds(1, cfg.context_seeds),
         noise: vec![false, true],
         seeds: crate::montecarlo::seeds(1, cfg.comparison_seeds),
-        reference: true,
         robustness: Some((
             2,
             false,
             crate::montecarlo::seeds(101, cfg.seeds),
             vec![RAW, BKS_SMOOTH, BKS_ADAPTIVE],
         )),
-        timing: Some((2, if cfg.quick { 3 } else { 5 })),
+        timing: Some((2, if cfg.quick { 5 } else { 10 })),
         recovery_s: 0.5,
     }
 }
@@ -144,16 +165,43 @@ const EXPERIMENTS: [Experiment; 4] = [
     ("servo", servo_c4_c5),
 ];
 
+/// The synthetic suite: the manipulator analysis on [`synthetic::Synthetic`] with
+/// `cfg.comparison_seeds` seeds; every other claim "not measured".
+fn synthetic_part(cfg: &SuiteConfig, mode: synthetic::Mode) -> Result<Part> {
+    let sim = synthetic::Synthetic::new(mode);
+    let mut plan = synthetic::Synthetic::plan(cfg.comparison_seeds);
+    plan.context_seeds = crate::montecarlo::seeds(1, cfg.context_seeds);
+    let mut part = manipulator::run(&sim, &sim, &plan, cfg.progress)?;
+    for (id, text) in CLAIMS {
+        if !part.claims.iter().any(|c| c.id == id) {
+            part.claims.push(ClaimResult::not_measured(
+                id,
+                text,
+                "this experiment (synthetic run of the manipulator analysis only)",
+            ));
+        }
+    }
+    part.components
+        .insert("synthetic closed loop".into(), format!("{mode:?}"));
+    Ok(part)
+}
+
 /// Runs every experiment and assembles the report. Claims come out in the order C1–C8.
 pub fn run(cfg: &SuiteConfig) -> Result<Report> {
     let start = Instant::now();
     let mut all = Part::default();
     let mut timings = BTreeMap::new();
-    for (name, f) in EXPERIMENTS {
+    if let Some(mode) = cfg.synthetic {
         let t0 = Instant::now();
-        let part = f(cfg)?;
-        timings.insert(name.to_string(), t0.elapsed().as_secs_f64());
-        all.merge(part);
+        all.merge(synthetic_part(cfg, mode)?);
+        timings.insert("synthetic".to_string(), t0.elapsed().as_secs_f64());
+    } else {
+        for (name, f) in EXPERIMENTS {
+            let t0 = Instant::now();
+            let part = f(cfg)?;
+            timings.insert(name.to_string(), t0.elapsed().as_secs_f64());
+            all.merge(part);
+        }
     }
     all.claims.sort_by_key(|c| {
         CLAIMS

@@ -48,6 +48,18 @@ pub struct RunMetrics {
     pub window_estimation_error: Option<f64>,
     /// RMS over the disturbed joints of the whole-run estimation error.
     pub estimation_error: Option<f64>,
+    /// Max over the disturbed joints of the start-up overshoot ([`metrics::overshoot`]: the
+    /// swing past zero, opposite to e(0)), rad.
+    pub overshoot: f64,
+    /// Disturbance-attributable window error (issue 15; C2's decisive metric), rad: over the
+    /// disturbance window, per disturbed joint the RMS of δe(t) = e_case(t) − e_ref(t), the
+    /// difference to the reference run (no disturbance) with the same seed, model mismatch and
+    /// noise realisation, folded by RMS over the joints ([`attributable_error`]). `None` for
+    /// the reference run itself or a run without its reference.
+    pub attributable_error: Option<f64>,
+    /// The reference run's own window RMS error over this case's window (same fold), rad —
+    /// the part of [`RunMetrics::window_error`] the disturbance did not cause.
+    pub reference_window_error: Option<f64>,
     /// Sum over joints of ∫τ² dt.
     pub effort: f64,
     /// Sum over joints of the total variation of τ per second.
@@ -116,6 +128,13 @@ impl RunRecord {
             startup_error: fold(&|m| m.startup_rms_error)?,
             settling_time_s: settle.map(|v| v.into_iter().fold(0.0, f64::max)),
             convergence_time_s: conv.map(|v| v.into_iter().fold(0.0, f64::max)),
+            overshoot: (0..k)
+                .map(|j| metrics::overshoot(&self.t, &self.error[j], w.startup))
+                .collect::<Result<Vec<f64>>>()?
+                .into_iter()
+                .fold(0.0, f64::max),
+            attributable_error: None,
+            reference_window_error: None,
             window_estimation_error: fold_opt(&|m| m.window_estimation_rms_error)?,
             estimation_error: fold_opt(&|m| m.estimation_rms_error)?,
             effort: joints.iter().map(|m| m.effort_integral).sum(),
@@ -130,6 +149,57 @@ impl RunRecord {
     }
 }
 
+/// The disturbance-attributable error of `case` against its reference run `reference` (same
+/// seed and noise, no disturbance) over `w`: per joint j < `disturbed` the RMS over `w` of
+/// δe_j = e_case,j − e_ref,j, then the RMS over those joints (SPEC §5 "how a verdict is
+/// decided"; [`RunMetrics::attributable_error`]). Also returns the reference's own window RMS
+/// error (same fold).
+///
+/// Why δe and not RMS(e_case) − RMS(e_ref) or |e_case| − |e_ref|: in the linearised loop
+/// e_case = e_ref + G_{e←τd} τ_d exactly, so δe is the response to the disturbance alone (the
+/// shared noise realisation and reference-tracking residual cancel sample by sample), and its
+/// RMS is ≥ 0 and zero iff the disturbance has no effect. A difference of magnitudes can be
+/// negative and rewards a controller whose reference residual happens to be cancelled by the
+/// disturbance.
+///
+/// # Errors
+/// Different time grids or joint counts; non-finite samples; an empty window.
+pub fn attributable_error(
+    case: &RunRecord,
+    reference: &RunRecord,
+    w: Window,
+    disturbed: usize,
+) -> Result<(f64, f64)> {
+    if case.t != reference.t {
+        return Err(ValidationError::LengthMismatch {
+            what: "reference run time grid".into(),
+            got: reference.t.len(),
+            expected: case.t.len(),
+        });
+    }
+    let n = case.joints();
+    if reference.joints() != n || n == 0 {
+        return Err(ValidationError::LengthMismatch {
+            what: "reference run joints".into(),
+            got: reference.joints(),
+            expected: n,
+        });
+    }
+    let k = disturbed.clamp(1, n);
+    let mut attr = Vec::with_capacity(k);
+    let mut base = Vec::with_capacity(k);
+    for j in 0..k {
+        let d: Vec<f64> = case.error[j]
+            .iter()
+            .zip(&reference.error[j])
+            .map(|(a, b)| a - b)
+            .collect();
+        attr.push(metrics::rms_in(&case.t, &d, w)?);
+        base.push(metrics::rms_in(&reference.t, &reference.error[j], w)?);
+    }
+    Ok((metrics::rms_of(&attr)?, metrics::rms_of(&base)?))
+}
+
 /// The metric windows of a disturbance case: start-up `[0, startup_end)`, disturbance
 /// `[t0, t1 + recovery)` (the pulse support plus a recovery tail, clipped to the horizon).
 pub fn windows(
@@ -141,6 +211,6 @@ pub fn windows(
     Ok(MetricWindows {
         startup: Window::new(0.0, startup_end)?,
         disturbance: Window::new(dist[0], (dist[1] + recovery).min(horizon + 1e-9))?,
-        band: metrics::SettlingBand::DEFAULT,
+        band: metrics::SettlingBand::TEN_PERCENT,
     })
 }

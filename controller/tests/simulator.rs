@@ -193,13 +193,17 @@ fn recorded_disturbance_matches_independent_computation() {
     }
     // two solves with cond(M0) ≲ 1e3: 1e3 · 64ε relative
     assert!(worst < 1e3 * 64.0 * f64::EPSILON, "{worst:e}");
-    // during the case-2 window D is dominated by M⁻¹τ_d: joint 2 sees −50 N·m
+    // inside the case-2 plateau [6.1, 7.9] s the recorded τ_d is the case's amplitude exactly
+    // (h = 1, no vibration noise): joint 2 sees −50 N·m. The run ends at 7 s, so sample at
+    // 6.9 s (before issue 15 this looked for t ≥ 7 s, found none, and passed vacuously).
     let k = rec
         .times()
         .iter()
-        .position(|t| *t >= 7.0 - 1e-9)
-        .unwrap_or(rec.len() - 1);
-    assert!(rec.at(Signal::TauD, k.min(rec.len() - 1))[1] <= -49.0 || k == rec.len() - 1);
+        .position(|t| *t >= 6.9 - 1e-9)
+        .expect("a sample inside the plateau");
+    assert_eq!(rec.at(Signal::TauD, k)[..3], [30.0, -50.0, 16.0]);
+    // and before the window it is zero
+    assert_eq!(rec.at(Signal::TauD, 5990)[..3], [0.0, 0.0, 0.0]);
 }
 
 /// Exact nominal model (spread 0), no friction, no τ_d ⇒ D ≡ 0 to rounding.

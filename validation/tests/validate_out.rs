@@ -89,6 +89,20 @@ fn two_quick_runs_agree_apart_from_timings_and_replace_atomically() {
     if let Some(d) = first_diff(&first, &second, "") {
         panic!("summary.json differs between two --quick runs outside `timings`: {d}");
     }
+    // The validation-v2 fields are part of what must agree (not in `timings`).
+    for key in [
+        "c2_comparisons",
+        "c3_comparisons",
+        "c8_estimator_flops_per_step",
+    ] {
+        assert!(
+            first["metrics"][key].is_array() || first["metrics"][key].is_object(),
+            "metrics.{key} present"
+        );
+    }
+    assert!(first["metrics"]["c2_comparisons"][0]["ci_lo"].is_f64());
+    assert!(first["metrics"]["manipulator_medians"][0]["attributable_error_rad"].is_null());
+    assert!(t["timings"]["c8.bks-smooth.time_ratio"].as_f64().unwrap() > 0.0);
     let c8 = first["claims"]
         .as_array()
         .unwrap()

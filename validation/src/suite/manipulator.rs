@@ -830,7 +830,8 @@ fn c3(plan: &Plan, done: &[Done], sim: &dyn ClosedLoop, part: &mut Part) -> Resu
                             ("noise", onoff(noise)),
                         ],
                         &format!(
-                            "start-up {mname} [{unit}] (max over joints 1-3), {reading} vs raw"
+                            "start-up {mname} [{}] (max over joints 1-3), {reading} vs raw",
+                            if *unit == "mrad" { "rad" } else { unit }
                         ),
                         &cand,
                         &base,

@@ -14,6 +14,7 @@
 //!   `bks-composite` adds the prediction error against the raw estimate and is held to it;
 //! * its window RMS tracking error on joints 1–3 (folded by RMS) is below that of `pd`
 //!   (the same loop with D̂ = 0) in the same case and noise.
+//!
 //! `pd` with the Table 2 gains cannot hold the case 2 pulse (its error reaches ≈ 3.5 rad,
 //! printed); it is only required to complete with a finite state. (Before issue 15 the only
 //! check was max |e| < 1 rad, which a controller ignoring its estimate also passes.)

@@ -126,7 +126,12 @@ fn null_allowed(path: &str, cmd: &str) -> bool {
                 | "smallest.all_rows"
                 | "curves"
         ),
-        // The validation summary has its own documented nulls (missing components).
+        // The validation summary has its own documented nulls (missing components), and since
+        // validation v2 (issue 15): metrics.manipulator_medians[].attributable_error_rad and
+        // .reference_window_error_rad (null for the reference run, case 0), .settling_time_s /
+        // .convergence_time_s (null when no seed settled), metrics.c2_comparisons[] /
+        // c3_comparisons[].ci_lo, .ci_hi (null for n < 2), metrics.c8_estimator_flops_per_step.<name>
+        // (null for an estimator without a cost model).
         "validate" => true,
         _ => false,
     }

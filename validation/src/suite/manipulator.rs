@@ -1034,18 +1034,6 @@ fn robustness_section(
     Ok(())
 }
 
-/// C8 "the method costs more computation (measure how much)".
-///
-/// The verdict is decided on the deterministic cost model of
-/// [`ClosedLoop::estimator_flops_per_step`] (floating-point operations of the estimator per
-/// control step; the rest of the controller is the same code for raw and both BKS readings), with
-/// the rule [`DecisionRule::DETERMINISTIC`] on the lower bounds: it cannot change between two runs
-/// of the same code. The wall-clock cost per step (median of `reps` interleaved repetitions) is
-/// still measured — "how much" in seconds — but only reported: in the section's table and in
-/// `summary.json`'s `timings` (`c8.<controller>.whole_step_s`, `c8.<controller>.controller_s`),
-/// never in the claim's evidence or comparisons. Without a cost model (a simulator that does not
-/// provide one) the verdict falls back to the timings, and the rule says so.
-
 /// The estimators of C8: raw and the four BKS readings (timed), plus the two non-BKS controls
 /// (cost model only).
 const C8_TIMED: [&str; 5] = [RAW, BKS_SMOOTH, BKS_PREDICT, BKS_ADAPTIVE, BKS_COMPOSITE];

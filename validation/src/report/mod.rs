@@ -161,6 +161,19 @@ pub fn forest_row(c: &Comparison) -> ForestRow {
     } else {
         format!("{} | {}", c.label(), c.metric)
     };
+    // Validation v2: the decisive numbers are the median paired difference and its bootstrap
+    // interval (IntervalRule), scaled by the baseline's median; older comparisons keep their
+    // relative-improvement quantiles.
+    if let Some(iv) = &c.interval {
+        let scale = iv.baseline_median.abs().max(f64::MIN_POSITIVE) / 100.0;
+        return ForestRow {
+            label,
+            median: iv.median_diff / scale + 0.0,
+            lo: iv.ci_lo.map(|v| v / scale + 0.0),
+            hi: iv.ci_hi.map(|v| v / scale + 0.0),
+            n: iv.n,
+        };
+    }
     ForestRow {
         label,
         median: -100.0 * r.median_improvement + 0.0,

@@ -540,6 +540,7 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
                     improvement_high: if hi.is_finite() { hi } else { 0.0 },
                     candidate_ahead: usize::from(sups[last] < bound),
                 },
+                interval: None,
             });
             let rate_txt = match fit {
                 Some((p, lo, hi)) => format!("{p:.3} [{lo:.3}, {hi:.3}]"),

@@ -175,6 +175,7 @@ fn v2_comparison(
             improvement_high: r.ci_lo.map_or(r.relative_effect, |l| -l / scale),
             candidate_ahead: cand.iter().zip(base).filter(|(c, b)| c < b).count(),
         },
+        interval: Some(r),
     })
 }
 

@@ -161,7 +161,7 @@ pub fn voronovskaja_limit_of(spec: &OperatorSpec, x: f64, d1: f64, d2: f64) -> O
             };
             Some((stancu_a + 0.5 - (stancu_b + 2.0) * x + h) * d1 + quad)
         }
-        OperatorSpec::QBk { .. } | OperatorSpec::Stancu { .. } => None,
+        _ => None,
     }
 }
 

@@ -205,6 +205,55 @@ pub enum Error {
         /// What was asked.
         what: &'static str,
     },
+    /// A functional reads the target outside the interval it is defined on (issue 18): F_k
+    /// needs f on [lo, hi], f is defined on [domain_lo, domain_hi] (k = usize::MAX: a direct
+    /// evaluation at t = lo = hi).
+    #[error(
+        "functional F_{k} needs f on [{}, {}], outside the target's domain [{}, {}]",
+        Num(*.lo), Num(*.hi), Num(*.domain_lo), Num(*.domain_hi)
+    )]
+    OutsideDomain {
+        /// Index k of the functional.
+        k: usize,
+        /// Support start.
+        lo: f64,
+        /// Support end.
+        hi: f64,
+        /// Domain start.
+        domain_lo: f64,
+        /// Domain end.
+        domain_hi: f64,
+    },
+    /// An operation that this operator or part does not provide.
+    #[error("{what} is not available")]
+    Unsupported {
+        /// What was asked.
+        what: &'static str,
+    },
+    /// Basis and functional of a user operator do not have the same length.
+    #[error("basis has {basis} functions but the functional has {functional} values")]
+    PartsMismatch {
+        /// Basis length.
+        basis: usize,
+        /// Functional length.
+        functional: usize,
+    },
+    /// The least-squares projection of a basis onto Bernstein polynomials is not exact to
+    /// the stated tolerance (issue 18 item 4).
+    #[error(
+        "projection onto degree-{degree} Bernstein polynomials is not exact: max residual {} > tolerance {} (condition number {})",
+        Num(*.residual), Num(*.tolerance), Num(*.condition)
+    )]
+    ProjectionNotExact {
+        /// Bernstein degree tried.
+        degree: usize,
+        /// Largest |φ_k(x) − projected φ_k(x)| on the check grid.
+        residual: f64,
+        /// The tolerance.
+        tolerance: f64,
+        /// 2-norm condition number of the collocation matrix.
+        condition: f64,
+    },
     /// A caller-supplied buffer has the wrong length.
     #[error("{name}: buffer length {got}, expected {expected}")]
     BufferLength {

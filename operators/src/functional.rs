@@ -14,6 +14,11 @@ pub trait Target {
     fn value(&self, t: f64) -> Result<f64>;
     /// (1/(hi−lo)) ∫_lo^hi f, lo < hi.
     fn cell_mean(&self, lo: f64, hi: f64) -> Result<f64>;
+    /// The interval f is defined on, if restricted (issue 18): [`crate::Operator::prepare`]
+    /// refuses a functional whose support leaves it ([`Error::OutsideDomain`]). Default: none.
+    fn domain(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 /// A closure `Fn(f64) -> f64` as a [`Target`]; cell means by [`quadrature::cell_mean`]
@@ -146,6 +151,35 @@ impl Functional {
             }
         }
         Ok(())
+    }
+}
+
+impl crate::open::FunctionalDef for Functional {
+    fn len(&self) -> usize {
+        Functional::len(self)
+    }
+    fn support(&self, k: usize) -> (f64, f64) {
+        match self {
+            Functional::Points(p) => (p[k], p[k]),
+            Functional::Cells(c) => c[k],
+        }
+    }
+    fn apply(&self, f: &dyn Target, out: &mut [f64]) -> Result<()> {
+        Functional::apply(self, f, out)
+    }
+    fn sample_weights(
+        &self,
+        k: usize,
+        grid: &Samples,
+        sink: &mut dyn FnMut(usize, f64),
+    ) -> Result<()> {
+        match self {
+            Functional::Points(p) => grid.point_weights(p[k], sink),
+            Functional::Cells(c) => grid.cell_weights(c[k].0, c[k].1, sink),
+        }
+    }
+    fn as_functional(&self) -> Option<&Functional> {
+        Some(self)
     }
 }
 

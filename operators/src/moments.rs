@@ -286,6 +286,7 @@ pub fn closed_form(op: &Operator, k: u32, x: f64) -> Result<Option<f64>> {
             Some(bv.iter().zip(&g).map(|(b, g)| b * g).sum())
         }
         OperatorSpec::QBk { n, q } => Some(qbk_moment(*n, *q, k, x)),
+        _ => None,
     })
 }
 

@@ -3,10 +3,14 @@
 //! [`Banded`] transform (SPEC §2.2 item 6), and evaluated fast by [`Prepared`].
 
 use crate::basis::{alpha, bernstein, extended, lambda, polya, q, Banded, Basis};
+use crate::checks::Positivity;
 use crate::error::{check_x, Error, Interval, Result};
 use crate::eval::BernsteinEval;
 use crate::functional::{Func, Functional, Target};
+use crate::open::{BasisDef, DynTarget, FunctionalDef, PolyBasis};
+use crate::projection::ProjectionReport;
 use crate::samples::Samples;
+use std::sync::Arc;
 
 /// What an operator is: the seven operators of SPEC §2.2 plus the classical Bernstein operator.
 /// Parameter names follow SPEC §1.
@@ -86,6 +90,14 @@ pub enum OperatorSpec {
         /// Node shift γ (> −n).
         node_gamma: f64,
     },
+    /// A user operator built with [`Operator::from_parts`] (issue 18); not accepted by
+    /// [`Operator::new`].
+    Custom {
+        /// Its name (CLI and reports).
+        name: &'static str,
+        /// Its degree parameter n.
+        n: usize,
+    },
 }
 
 impl OperatorSpec {
@@ -100,6 +112,7 @@ impl OperatorSpec {
             OperatorSpec::LambdaBk { .. } => "lambda-bk",
             OperatorSpec::Bks { .. } => "bks",
             OperatorSpec::Stancu { .. } => "stancu",
+            OperatorSpec::Custom { name, .. } => name,
         }
     }
 
@@ -113,8 +126,14 @@ impl OperatorSpec {
             | OperatorSpec::AlphaBk { n, .. }
             | OperatorSpec::LambdaBk { n, .. }
             | OperatorSpec::Bks { n, .. }
-            | OperatorSpec::Stancu { n, .. } => *n,
+            | OperatorSpec::Stancu { n, .. }
+            | OperatorSpec::Custom { n, .. } => *n,
         }
+    }
+
+    /// Whether this is a user operator ([`OperatorSpec::Custom`]).
+    pub fn is_custom(&self) -> bool {
+        matches!(self, OperatorSpec::Custom { .. })
     }
 
     /// BKS with the paper's Table 2 shapes (−2, 4, 5.5, 4, −2), n = 6, a = b = 0.
@@ -140,22 +159,121 @@ pub enum ShapePolicy {
     AllowNonpositive,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Family {
-    Bernstein,
-    Q(f64),
-    Polya(f64),
+/// The coefficient map G = T F of an operator: banded (SPEC §2.2 item 6) or, for a user basis
+/// projected by least squares ([`crate::projection`]), dense.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CoeffMap {
+    /// Tridiagonal T.
+    Banded(Banded),
+    /// Dense T, row-major, `rows × cols`.
+    Dense {
+        /// Number of coefficients d + 1.
+        rows: usize,
+        /// Number of functional values.
+        cols: usize,
+        /// T_{j,k} at `j * cols + k`.
+        t: Vec<f64>,
+    },
 }
 
-/// A validated operator: basis, functional, and the banded map F ↦ coefficients.
-#[derive(Debug, Clone, PartialEq)]
+impl CoeffMap {
+    /// Number of coefficients d + 1.
+    pub fn rows(&self) -> usize {
+        match self {
+            CoeffMap::Banded(b) => b.rows(),
+            CoeffMap::Dense { rows, .. } => *rows,
+        }
+    }
+    /// Number of functional values.
+    pub fn cols(&self) -> usize {
+        match self {
+            CoeffMap::Banded(b) => b.cols,
+            CoeffMap::Dense { cols, .. } => *cols,
+        }
+    }
+    /// T_{j,k}.
+    pub fn entry(&self, j: usize, k: usize) -> f64 {
+        match self {
+            CoeffMap::Banded(b) => {
+                if k + 1 == j {
+                    b.lower[j]
+                } else if k == j {
+                    b.diag[j]
+                } else if k == j + 1 {
+                    b.upper[j]
+                } else {
+                    0.0
+                }
+            }
+            CoeffMap::Dense { cols, t, .. } => t[j * cols + k],
+        }
+    }
+    /// G = T F.
+    pub fn apply(&self, f: &[f64], g: &mut [f64]) -> Result<()> {
+        match self {
+            CoeffMap::Banded(b) => b.apply(f, g),
+            CoeffMap::Dense { rows, cols, t } => {
+                if f.len() != *cols || g.len() != *rows {
+                    return Err(Error::BufferLength {
+                        name: "functional values",
+                        expected: *cols,
+                        got: f.len(),
+                    });
+                }
+                for (gj, row) in g.iter_mut().zip(t.chunks_exact(*cols)) {
+                    *gj = row.iter().zip(f).map(|(a, b)| a * b).sum();
+                }
+                Ok(())
+            }
+        }
+    }
+    /// φ = Tᵀ β.
+    pub fn apply_transpose(&self, b: &[f64], phi: &mut [f64]) {
+        match self {
+            CoeffMap::Banded(t) => t.apply_transpose(b, phi),
+            CoeffMap::Dense { cols, t, .. } => {
+                phi.fill(0.0);
+                for (bj, row) in b.iter().zip(t.chunks_exact(*cols)) {
+                    for (p, a) in phi.iter_mut().zip(row) {
+                        *p += a * bj;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A validated operator: basis, functional (the open traits of [`crate::open`]), and the map
+/// F ↦ coefficients in a polynomial basis.
+#[derive(Debug, Clone)]
 pub struct Operator {
     spec: OperatorSpec,
-    basis: Basis,
-    functional: Functional,
-    transform: Banded,
-    family: Family,
-    positive: bool,
+    basis: Arc<dyn BasisDef>,
+    functional: Arc<dyn FunctionalDef>,
+    transform: CoeffMap,
+    family: PolyBasis,
+    positivity: Positivity,
+    projection: Option<ProjectionReport>,
+}
+
+impl PartialEq for Operator {
+    /// Same specification, coefficient map, polynomial basis and positivity, and the same
+    /// basis and functional objects (for built-ins: equal parts; for user parts: the same
+    /// shared instances).
+    fn eq(&self, other: &Self) -> bool {
+        let parts = match (self.spec.is_custom(), other.spec.is_custom()) {
+            (false, false) => true,
+            _ => {
+                Arc::ptr_eq(&self.basis, &other.basis)
+                    && Arc::ptr_eq(&self.functional, &other.functional)
+            }
+        };
+        parts
+            && self.spec == other.spec
+            && self.transform == other.transform
+            && self.family == other.family
+            && self.positivity == other.positivity
+    }
 }
 
 fn check_stancu(a: f64, b: f64) -> Result<()> {
@@ -167,6 +285,10 @@ fn check_stancu(a: f64, b: f64) -> Result<()> {
     Ok(())
 }
 
+/// The empty node list returned by [`Operator::functional`] for a user functional that is not
+/// a node/cell list.
+static NO_NODES: Functional = Functional::Points(Vec::new());
+
 impl Operator {
     /// Validates `spec` with [`ShapePolicy::PositiveOnly`] and builds the operator.
     /// Errors: n below what the basis needs (1, or 2 for α/λ/BKS), 0 ≤ a ≤ b violated,
@@ -176,18 +298,18 @@ impl Operator {
         Self::with_policy(spec, ShapePolicy::PositiveOnly)
     }
 
-    /// As [`Operator::new`], with an explicit [`ShapePolicy`].
+    /// As [`Operator::new`], with an explicit [`ShapePolicy`]. The built-in operator is then
+    /// assembled from its [`Basis`] and [`Functional`] by the same path as
+    /// [`Operator::from_parts`] (issue 18: no second code path).
     pub fn with_policy(spec: OperatorSpec, policy: ShapePolicy) -> Result<Self> {
         let allow = policy == ShapePolicy::AllowNonpositive;
         let at_least_1 = |n: usize| Interval::at_least(1.0).check("n", n as f64).map(|_| ());
-        let (basis, functional, transform, family) = match &spec {
+        let (basis, functional) = match &spec {
             OperatorSpec::Bernstein { n } => {
                 at_least_1(*n)?;
                 (
                     Basis::Bernstein { n: *n },
                     Functional::nodes(n + 1, *n, 0.0, 0.0),
-                    Banded::identity(n + 1),
-                    Family::Bernstein,
                 )
             }
             OperatorSpec::Bk { n } => {
@@ -195,8 +317,6 @@ impl Operator {
                 (
                     Basis::Bernstein { n: *n },
                     Functional::kantorovich_stancu(*n, 0.0, 0.0),
-                    Banded::identity(n + 1),
-                    Family::Bernstein,
                 )
             }
             OperatorSpec::Ks {
@@ -209,23 +329,11 @@ impl Operator {
                 (
                     Basis::Bernstein { n: *n },
                     Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
-                    Banded::identity(n + 1),
-                    Family::Bernstein,
                 )
             }
             OperatorSpec::QBk { n, q: qq } => {
                 q::validate(*n, *qq)?;
-                let fam = if *qq == 1.0 {
-                    Family::Bernstein
-                } else {
-                    Family::Q(*qq)
-                };
-                (
-                    Basis::Q { n: *n, q: *qq },
-                    Functional::q_cells(*n, *qq),
-                    Banded::identity(n + 1),
-                    fam,
-                )
+                (Basis::Q { n: *n, q: *qq }, Functional::q_cells(*n, *qq))
             }
             OperatorSpec::AlphaBk {
                 n,
@@ -241,8 +349,6 @@ impl Operator {
                         alpha: *shape_alpha,
                     },
                     Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
-                    alpha::transform(*n, *shape_alpha),
-                    Family::Bernstein,
                 )
             }
             OperatorSpec::LambdaBk {
@@ -259,8 +365,6 @@ impl Operator {
                         lambda: *shape_lambda,
                     },
                     Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
-                    lambda::transform(*n, *shape_lambda),
-                    Family::Bernstein,
                 )
             }
             OperatorSpec::Bks {
@@ -277,8 +381,6 @@ impl Operator {
                         lambdas: lambdas.clone(),
                     },
                     Functional::kantorovich_stancu(*n, *stancu_a, *stancu_b),
-                    extended::transform(*n, lambdas),
-                    Family::Bernstein,
                 )
             }
             OperatorSpec::Stancu {
@@ -290,55 +392,125 @@ impl Operator {
             } => {
                 polya::validate(*n, *a, *node_beta, *node_gamma)?;
                 let d = n + schurer_p;
-                let fam = if *a == 0.0 {
-                    Family::Bernstein
-                } else {
-                    Family::Polya(*a)
-                };
                 (
                     Basis::Polya { d, a: *a },
                     Functional::nodes(d + 1, *n, *node_beta, *node_gamma),
-                    Banded::identity(d + 1),
-                    fam,
                 )
             }
+            OperatorSpec::Custom { .. } => {
+                return Err(Error::Unsupported {
+                    what: "OperatorSpec::Custom through Operator::new (use Operator::from_parts)",
+                })
+            }
         };
-        let positive = match &spec {
-            OperatorSpec::AlphaBk { shape_alpha, .. } => alpha::ALPHA_RANGE.contains(*shape_alpha),
-            OperatorSpec::LambdaBk {
-                n, shape_lambda, ..
-            } => lambda::lambda_range(*n).contains(*shape_lambda),
-            OperatorSpec::Bks { n, lambdas, .. } => lambdas
-                .iter()
-                .enumerate()
-                .all(|(j, l)| extended::in_box(*n, j, *l)),
-            _ => true,
+        Self::assemble(spec, Arc::new(basis), Arc::new(functional))
+    }
+
+    /// A user operator L_n(f; x) = Σ_k φ_k(x) F_k from any [`BasisDef`] and [`FunctionalDef`]
+    /// (issue 18; SPEC §2 basis × functional). `name` and `n` label it
+    /// ([`OperatorSpec::Custom`]). The fast path uses the basis' [`BasisDef::coefficient_form`];
+    /// without one the basis is projected onto Bernstein polynomials of degree len − 1 (len, len + 1)
+    /// ([`crate::projection::project_lowest`], refused when not exact). Positivity is decided by
+    /// [`crate::checks::positivity`] (certified from the coefficients, else sampled).
+    /// Errors: different lengths of basis and functional ([`Error::PartsMismatch`]), a
+    /// coefficient form of the wrong shape, a failed projection.
+    pub fn from_parts(
+        name: &'static str,
+        n: usize,
+        basis: impl BasisDef + 'static,
+        functional: impl FunctionalDef + 'static,
+    ) -> Result<Self> {
+        Self::assemble(
+            OperatorSpec::Custom { name, n },
+            Arc::new(basis),
+            Arc::new(functional),
+        )
+    }
+
+    fn assemble(
+        spec: OperatorSpec,
+        basis: Arc<dyn BasisDef>,
+        functional: Arc<dyn FunctionalDef>,
+    ) -> Result<Self> {
+        if basis.len() != functional.len() || basis.is_empty() {
+            return Err(Error::PartsMismatch {
+                basis: basis.len(),
+                functional: functional.len(),
+            });
+        }
+        let (transform, family, projection) = match basis.coefficient_form() {
+            Some(form) => {
+                if form.transform.cols != basis.len() || form.transform.rows() == 0 {
+                    return Err(Error::WrongCount {
+                        name: "coefficient form columns",
+                        expected: basis.len(),
+                        got: form.transform.cols,
+                    });
+                }
+                (CoeffMap::Banded(form.transform), form.poly, None)
+            }
+            None => {
+                let (map, report) = crate::projection::project_lowest(
+                    basis.as_ref(),
+                    crate::projection::DEFAULT_TOLERANCE,
+                )?;
+                (map, PolyBasis::Bernstein, Some(report))
+            }
         };
+        let positivity = crate::checks::decide(
+            basis.as_ref(),
+            &transform,
+            family,
+            projection.as_ref(),
+            true,
+        );
         Ok(Self {
             spec,
             basis,
             functional,
             transform,
             family,
-            positive,
+            positivity,
+            projection,
         })
     }
 
-    /// The specification it was built from.
+    /// The specification it was built from ([`OperatorSpec::Custom`] for a user operator).
     pub fn spec(&self) -> &OperatorSpec {
         &self.spec
     }
     /// The basis.
-    pub fn basis(&self) -> &Basis {
-        &self.basis
+    pub fn basis(&self) -> &dyn BasisDef {
+        self.basis.as_ref()
     }
-    /// The functional (nodes or cells).
+    /// The functional as an open [`FunctionalDef`].
+    pub fn functional_def(&self) -> &dyn FunctionalDef {
+        self.functional.as_ref()
+    }
+    /// The functional as nodes or cells (every built-in operator). For a user functional that
+    /// is not a node/cell list (e.g. [`crate::open::MeasureFunctional`]) this is an empty
+    /// node list: use [`Operator::functional_def`].
     pub fn functional(&self) -> &Functional {
-        &self.functional
+        self.functional.as_functional().unwrap_or(&NO_NODES)
     }
-    /// The coefficient transform G = T F.
-    pub fn transform(&self) -> &Banded {
+    /// The banded coefficient transform G = T F (`None` for a dense projected map).
+    pub fn transform(&self) -> Option<&Banded> {
+        match &self.transform {
+            CoeffMap::Banded(b) => Some(b),
+            CoeffMap::Dense { .. } => None,
+        }
+    }
+    /// The coefficient map G = T F.
+    pub fn coeff_map(&self) -> &CoeffMap {
         &self.transform
+    }
+    /// The polynomial basis of the coefficient form.
+    pub fn poly_basis(&self) -> PolyBasis {
+        self.family
+    }
+    /// The least-squares projection report, for a user basis without a coefficient form.
+    pub fn projection(&self) -> Option<&ProjectionReport> {
+        self.projection.as_ref()
     }
     /// Number of functionals (= number of basis functions).
     pub fn len(&self) -> usize {
@@ -352,15 +524,36 @@ impl Operator {
     pub fn degree(&self) -> usize {
         self.transform.rows() - 1
     }
-    /// Whether all shapes are inside their positivity ranges (basis ≥ 0 on [0,1]).
+    /// Whether the basis is ≥ 0 on [0,1]: built-ins from their shape ranges, user bases
+    /// certified from their Bernstein coefficients or, failing that, sampled
+    /// ([`Operator::positivity`]).
     pub fn is_positive(&self) -> bool {
-        self.positive
+        self.positivity.is_positive()
+    }
+    /// How positivity was decided (issue 18 item 2).
+    pub fn positivity(&self) -> &Positivity {
+        &self.positivity
     }
 
-    /// F_k of `f` (SPEC §2.1), k = 0..len−1.
+    /// F_k of `f` (SPEC §2.1), k = 0..len−1. Error [`Error::OutsideDomain`] if `f` declares a
+    /// domain ([`Target::domain`]) and some F_k reads f outside it.
     pub fn functional_values<T: Target + ?Sized>(&self, f: &T) -> Result<Vec<f64>> {
+        if let Some((dlo, dhi)) = f.domain() {
+            for k in 0..self.len() {
+                let (lo, hi) = self.functional.support(k);
+                if !(lo >= dlo && hi <= dhi) {
+                    return Err(Error::OutsideDomain {
+                        k,
+                        lo,
+                        hi,
+                        domain_lo: dlo,
+                        domain_hi: dhi,
+                    });
+                }
+            }
+        }
         let mut v = vec![0.0; self.len()];
-        self.functional.apply(f, &mut v)?;
+        self.functional.apply(&DynTarget(f), &mut v)?;
         Ok(v)
     }
 
@@ -392,9 +585,9 @@ impl Operator {
         let mut g = vec![0.0; self.transform.rows()];
         self.transform.apply(values, &mut g)?;
         let poly = match self.family {
-            Family::Bernstein => Poly::Bernstein(BernsteinEval::new(g)),
-            Family::Q(qq) => Poly::Q(qq, g),
-            Family::Polya(a) => Poly::Polya(a, g),
+            PolyBasis::Bernstein => Poly::Bernstein(BernsteinEval::new(g)),
+            PolyBasis::Q(qq) => Poly::Q(qq, g),
+            PolyBasis::Polya(a) => Poly::Polya(a, g),
         };
         Ok(Prepared { poly })
     }
@@ -531,15 +724,15 @@ impl Prepared {
 /// Bernstein (q-, Pólya) values β(x) of the coefficient degree, stable for any n.
 #[derive(Debug, Clone)]
 pub struct BasisEvaluator {
-    family: Family,
-    transform: Banded,
+    family: PolyBasis,
+    transform: CoeffMap,
     raw: Vec<f64>,
 }
 
 impl BasisEvaluator {
     /// Number of basis functions (length of `out`).
     pub fn len(&self) -> usize {
-        self.transform.cols
+        self.transform.cols()
     }
     /// Always false.
     pub fn is_empty(&self) -> bool {
@@ -557,11 +750,7 @@ impl BasisEvaluator {
             });
         }
         let d = self.raw.len() - 1;
-        match self.family {
-            Family::Bernstein => bernstein::values_into(d, x, &mut self.raw),
-            Family::Q(qq) => q::values_into(d, qq, x, &mut self.raw),
-            Family::Polya(a) => polya::values_into(d, a, x, &mut self.raw),
-        }
+        self.family.values_into(d, x, &mut self.raw);
         self.transform.apply_transpose(&self.raw, out);
         Ok(())
     }
@@ -586,21 +775,11 @@ impl SampleWeights {
     pub fn new(op: &Operator, m: usize) -> Result<Self> {
         let grid = Samples::uniform(vec![0.0; m])?;
         let mut rows = Vec::with_capacity(op.len());
-        match op.functional() {
-            Functional::Points(p) => {
-                for &t in p {
-                    let mut r = Vec::new();
-                    grid.point_weights(t, |i, w| r.push((i, w)))?;
-                    rows.push(r);
-                }
-            }
-            Functional::Cells(c) => {
-                for &(lo, hi) in c {
-                    let mut r = Vec::new();
-                    grid.cell_weights(lo, hi, |i, w| r.push((i, w)))?;
-                    rows.push(r);
-                }
-            }
+        for k in 0..op.len() {
+            let mut r = Vec::new();
+            op.functional_def()
+                .sample_weights(k, &grid, &mut |i, w| r.push((i, w)))?;
+            rows.push(r);
         }
         Ok(Self {
             basis: op.basis_evaluator(),

@@ -59,6 +59,13 @@ fn gauss_legendre(m: usize) -> Rule {
     Rule { nodes, weights }
 }
 
+/// Gauss–Legendre nodes and weights on [−1, 1] with `m` points (exact for polynomials of
+/// degree ≤ 2m − 1); used by [`crate::open::MeasureFunctional`].
+pub(crate) fn gauss_legendre_rule(m: usize) -> (Vec<f64>, Vec<f64>) {
+    let r = gauss_legendre(m);
+    (r.nodes, r.weights)
+}
+
 fn rules() -> &'static (Rule, Rule) {
     static R: OnceLock<(Rule, Rule)> = OnceLock::new();
     R.get_or_init(|| (gauss_legendre(10), gauss_legendre(20)))

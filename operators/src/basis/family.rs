@@ -83,3 +83,64 @@ impl Basis {
         (0..self.len()).map(|k| self.value_direct(k, x)).collect()
     }
 }
+
+impl crate::open::BasisDef for Basis {
+    fn len(&self) -> usize {
+        Basis::len(self)
+    }
+    fn values_into(&self, x: f64, out: &mut [f64]) {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = self.value_direct(k, x);
+        }
+    }
+    fn value_direct(&self, k: usize, x: f64) -> f64 {
+        Basis::value_direct(self, k, x)
+    }
+    fn values_direct(&self, x: f64) -> Vec<f64> {
+        Basis::values_direct(self, x)
+    }
+    /// The banded transforms of SPEC §2.2 item 6: identity for Bernstein, q-Bernstein and
+    /// Pólya (in their own polynomial basis; q = 1 and a = 0 are Bernstein), the α-, λ- and
+    /// BKS transforms otherwise.
+    fn coefficient_form(&self) -> Option<crate::open::CoefficientForm> {
+        use crate::open::{CoefficientForm, PolyBasis};
+        let (transform, poly) = match self {
+            Basis::Bernstein { n } => (super::Banded::identity(n + 1), PolyBasis::Bernstein),
+            Basis::Q { n, q } => (
+                super::Banded::identity(n + 1),
+                if *q == 1.0 {
+                    PolyBasis::Bernstein
+                } else {
+                    PolyBasis::Q(*q)
+                },
+            ),
+            Basis::Polya { d, a } => (
+                super::Banded::identity(d + 1),
+                if *a == 0.0 {
+                    PolyBasis::Bernstein
+                } else {
+                    PolyBasis::Polya(*a)
+                },
+            ),
+            Basis::Alpha { n, alpha } => (alpha::transform(*n, *alpha), PolyBasis::Bernstein),
+            Basis::Lambda { n, lambda } => (lambda::transform(*n, *lambda), PolyBasis::Bernstein),
+            Basis::Extended { n, lambdas } => {
+                (extended::transform(*n, lambdas), PolyBasis::Bernstein)
+            }
+        };
+        Some(CoefficientForm { transform, poly })
+    }
+    /// The positivity ranges of SPEC §2.2: α ∈ [0, 1], λ ∈ [−n, 1], the BKS boxes; the other
+    /// bases are nonnegative for every valid parameter.
+    fn known_positive(&self) -> Option<bool> {
+        Some(match self {
+            Basis::Alpha { alpha: a, .. } => alpha::ALPHA_RANGE.contains(*a),
+            Basis::Lambda { n, lambda: l } => lambda::lambda_range(*n).contains(*l),
+            Basis::Extended { n, lambdas } => lambdas
+                .iter()
+                .enumerate()
+                .all(|(j, l)| extended::in_box(*n, j, *l)),
+            _ => true,
+        })
+    }
+}

@@ -17,6 +17,11 @@ use crate::error::Interval;
 use crate::functional::Target;
 use crate::operator::{Operator, ShapePolicy};
 
+/// Relative tolerance of the affinity check of [`AffineResidual::from_family`]: 1e-9, far
+/// above the rounding of the differences (≈ 1e-15 · the shape scale) and far below any
+/// genuine nonlinearity worth optimising.
+pub const AFFINE_TOL: f64 = 1e-9;
+
 /// r(θ) = a + Σ_i (θ_i / s_i) c_i on a grid, a the residual at θ = 0 (see module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AffineResidual {
@@ -69,7 +74,12 @@ impl AffineResidual {
         let zero = vec![0.0; p];
         let op0 = Operator::with_policy(problem.spec(&zero), ShapePolicy::AllowNonpositive)?;
         let values = op0.functional_values(f)?;
-        let t0 = op0.transform().clone();
+        let t0 = op0
+            .transform()
+            .ok_or(crate::Error::Unsupported {
+                what: "a banded transform of a built-in shape family",
+            })?
+            .clone();
         let d = op0.degree();
         let mut g0 = vec![0.0; d + 1];
         t0.apply(&values, &mut g0)?;
@@ -92,7 +102,12 @@ impl AffineResidual {
             let mut th = zero.clone();
             th[i] = s;
             let op = Operator::with_policy(problem.spec(&th), ShapePolicy::AllowNonpositive)?;
-            let dt = difference(op.transform(), &t0);
+            let dt = difference(
+                op.transform().ok_or(crate::Error::Unsupported {
+                    what: "a banded transform of a built-in shape family",
+                })?,
+                &t0,
+            );
             let mut g = vec![0.0; d + 1];
             dt.apply(&values, &mut g)?;
             dg.push(
@@ -125,6 +140,100 @@ impl AffineResidual {
             cols,
             scale,
         })
+    }
+
+    /// The residual of any operator family `make(θ)` affine in its shapes θ (issue 18 item 2)
+    /// on `grid`, with the box `bounds` (its ends scale the parameters as in
+    /// [`AffineResidual::new`]). Built from evaluations: a_g = L_0 f(x_g) − f(x_g),
+    /// c_i(x_g) = L_{s_i e_i} f(x_g) − L_0 f(x_g). The functional values must not depend on θ,
+    /// and affinity is checked at the test point θ_i = lo_i + 0.618·(hi_i − lo_i):
+    /// |L_θ f − (L_0 f + Σ θ_i/s_i c_i)| ≤ [`AFFINE_TOL`] · (1 + max|L_0 f|) on the grid, else
+    /// [`OptimizeError::NotAffine`].
+    pub fn from_family<T: Target + ?Sized>(
+        make: &dyn Fn(&[f64]) -> crate::Result<Operator>,
+        bounds: &[Interval],
+        f: &T,
+        grid: &[f64],
+    ) -> Result<Self, OptimizeError> {
+        check_grid(grid)?;
+        let p = bounds.len();
+        let zero = vec![0.0; p];
+        let op0 = make(&zero)?;
+        let values = op0.functional_values(f)?;
+        let prep0 = op0.prepare_values(&values)?;
+        let scale: Vec<f64> = bounds
+            .iter()
+            .map(|b| {
+                let s = b.lo.abs().max(b.hi.abs());
+                if s > 0.0 && s.is_finite() {
+                    s
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        let m = grid.len();
+        let mut fx = Vec::with_capacity(m);
+        let mut l0 = Vec::with_capacity(m);
+        for &x in grid {
+            fx.push(f.value(x)?);
+            l0.push(prep0.eval(x)?);
+        }
+        let base: Vec<f64> = l0.iter().zip(&fx).map(|(l, v)| l - v).collect();
+        let mut cols = Vec::with_capacity(p);
+        for (i, &s) in scale.iter().enumerate() {
+            let mut th = zero.clone();
+            th[i] = s;
+            let op = make(&th)?;
+            if op.functional_values(f)? != values {
+                return Err(OptimizeError::NotAffine {
+                    residual: f64::INFINITY,
+                    tolerance: 0.0,
+                });
+            }
+            let pr = op.prepare_values(&values)?;
+            let mut col = Vec::with_capacity(m);
+            for (&x, l) in grid.iter().zip(&l0) {
+                col.push(pr.eval(x)? - l);
+            }
+            cols.push(col);
+        }
+        let model = Self {
+            grid: grid.to_vec(),
+            fx,
+            values,
+            base,
+            cols,
+            scale,
+        };
+        // Affinity check at an interior test point.
+        let th: Vec<f64> = bounds
+            .iter()
+            .map(|b| {
+                let (lo, hi) = (b.lo.max(-1e300), b.hi.min(1e300));
+                lo + 0.618 * (hi - lo)
+            })
+            .collect();
+        let pt = make(&th)?.prepare_values(&model.values)?;
+        let r = model.residual(&th);
+        let big = l0.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        let tolerance = AFFINE_TOL * (1.0 + big);
+        let mut worst: f64 = 0.0;
+        for ((&x, rg), fv) in grid.iter().zip(&r).zip(&model.fx) {
+            let d = (pt.eval(x)? - fv - rg).abs();
+            worst = if d.is_nan() {
+                f64::INFINITY
+            } else {
+                worst.max(d)
+            };
+        }
+        if worst > tolerance {
+            return Err(OptimizeError::NotAffine {
+                residual: worst,
+                tolerance,
+            });
+        }
+        Ok(model)
     }
 
     /// The grid.

@@ -45,6 +45,15 @@ pub enum OptimizeError {
     /// The solver rejected the problem data or the settings (a bug, reported verbatim).
     #[error("solver setup: {0}")]
     Setup(String),
+    /// The operator family is not affine in its shapes (or its functional values depend on
+    /// them): the affine model misses L_θ f by `residual` > `tolerance` at the test point.
+    #[error("the operator family is not affine in its shapes: model error {residual} > tolerance {tolerance}")]
+    NotAffine {
+        /// Largest model error on the grid.
+        residual: f64,
+        /// Allowed.
+        tolerance: f64,
+    },
     /// A test-function expression was rejected (used by front ends of [`crate::table1`]).
     #[error("function {name}: {message}")]
     Function {

@@ -29,12 +29,12 @@ mod error;
 mod problem;
 mod solve;
 
-pub use affine::AffineResidual;
+pub use affine::{AffineResidual, AFFINE_TOL};
 pub use error::OptimizeError;
 pub use problem::{
     bks_paper_like, positivity_bounds, BksPaperLike, LambdaRange, ShapeFamily, ShapeProblem,
 };
 pub use solve::{
-    errors_of, optimize_shape, solve, Objective, Optimum, SolveOptions, SolveStatus,
-    DEFAULT_MAX_ITER, DEFAULT_TOLERANCE,
+    errors_of, optimize_affine, optimize_shape, solve, AffineOptimum, Objective, Optimum,
+    SolveOptions, SolveStatus, DEFAULT_MAX_ITER, DEFAULT_TOLERANCE,
 };

@@ -14,6 +14,7 @@
 //! policy), not taken from the model.
 
 use super::{AffineResidual, OptimizeError, ShapeProblem};
+use crate::error::Interval;
 use crate::functional::Target;
 use crate::operator::{Operator, OperatorSpec};
 use clarabel::algebra::CscMatrix;
@@ -169,10 +170,7 @@ pub fn solve(
     options: &SolveOptions,
 ) -> Result<Optimum, OptimizeError> {
     let p = problem.dim();
-    let m = model.grid().len();
     let cols = model.columns();
-    let a = model.base();
-    let s = model.scale();
     let bounds = problem.bounds();
     if cols.len() != p {
         return Err(crate::Error::WrongCount {
@@ -182,6 +180,34 @@ pub fn solve(
         }
         .into());
     }
+    let (params, objective, status, iterations, projection) = solve_model(model, bounds, options)?;
+    let spec = problem.spec(&params);
+    let (max_abs_error, rms_error) = errors_of(&spec, model)?;
+    Ok(Optimum {
+        params,
+        spec,
+        max_abs_error,
+        rms_error,
+        objective,
+        objective_kind: options.objective,
+        status,
+        iterations,
+        projection,
+    })
+}
+
+/// θ*, objective, status, iterations and bound overshoot of the program of `options` for
+/// `model` in the box `bounds` (shared by [`solve`] and [`optimize_affine`]).
+fn solve_model(
+    model: &AffineResidual,
+    bounds: &[Interval],
+    options: &SolveOptions,
+) -> Result<(Vec<f64>, f64, SolveStatus, u32, f64), OptimizeError> {
+    let p = bounds.len();
+    let m = model.grid().len();
+    let cols = model.columns();
+    let a = model.base();
+    let s = model.scale();
     let upper: Vec<f64> = bounds.iter().zip(s).map(|(b, s)| b.hi / s).collect();
     let lower: Vec<f64> = bounds.iter().zip(s).map(|(b, s)| b.lo / s).collect();
 
@@ -218,18 +244,66 @@ pub fn solve(
         Objective::MaxAbs => x[p],
         Objective::LeastSquares => obj_val + a.iter().map(|v| v * v).sum::<f64>() / m as f64,
     };
-    let spec = problem.spec(&params);
-    let (max_abs_error, rms_error) = errors_of(&spec, model)?;
-    Ok(Optimum {
+    Ok((params, objective, status, iterations, projection))
+}
+
+/// The best shape of a user operator family (issue 18 item 2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AffineOptimum {
+    /// θ* inside the box.
+    pub params: Vec<f64>,
+    /// max_g |L_θ* f(x_g) − f(x_g)|, recomputed with `make(θ*)`.
+    pub max_abs_error: f64,
+    /// RMS error on the grid, recomputed.
+    pub rms_error: f64,
+    /// The solver's objective.
+    pub objective: f64,
+    /// Solver status.
+    pub status: SolveStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+}
+
+/// Optimal shapes θ ∈ `bounds` of any operator family `make(θ)` affine in θ (the clarabel
+/// LP/QP of SPEC §2.4 on the model of [`AffineResidual::from_family`]), errors recomputed
+/// with the operator at θ*. Errors: as [`AffineResidual::from_family`] (not affine,
+/// θ-dependent functional, grid) and as [`solve`].
+pub fn optimize_affine<T: Target + ?Sized>(
+    make: &dyn Fn(&[f64]) -> crate::Result<Operator>,
+    bounds: &[Interval],
+    f: &T,
+    grid: &[f64],
+    options: &SolveOptions,
+) -> Result<AffineOptimum, OptimizeError> {
+    if let Some((i, b)) = bounds
+        .iter()
+        .enumerate()
+        .find(|(_, b)| !(b.lo.is_finite() && b.hi.is_finite() && b.lo <= b.hi))
+    {
+        return Err(OptimizeError::BoundsOutsideBox {
+            index: i,
+            lo: b.lo,
+            hi: b.hi,
+            box_lo: f64::MIN,
+            box_hi: f64::MAX,
+        });
+    }
+    let model = AffineResidual::from_family(make, bounds, f, grid)?;
+    let (params, objective, status, iterations, _) = solve_model(&model, bounds, options)?;
+    let prep = make(&params)?.prepare_values(model.functional_values())?;
+    let (mut mx, mut ss) = (0.0_f64, 0.0);
+    for (&x, &fx) in model.grid().iter().zip(model.target_values()) {
+        let e = prep.eval(x)? - fx;
+        mx = mx.max(e.abs());
+        ss += e * e;
+    }
+    Ok(AffineOptimum {
         params,
-        spec,
-        max_abs_error,
-        rms_error,
+        max_abs_error: mx,
+        rms_error: (ss / model.grid().len() as f64).sqrt(),
         objective,
-        objective_kind: options.objective,
         status,
         iterations,
-        projection,
     })
 }
 

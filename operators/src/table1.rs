@@ -158,6 +158,30 @@ pub struct Table1Config {
     pub lambda_range: LambdaRange,
     /// Solver options (default: the LP, [`Objective::MaxAbs`]).
     pub solve: SolveOptions,
+    /// Further operators (user operators of the open design, issue 18), one row per function
+    /// and n each, after the built-in rows (default none).
+    pub extra: Vec<ExtraOperator>,
+}
+
+/// An operator family n ↦ L_n added to [`run_table1`] (any [`Operator`], e.g. from
+/// [`Operator::from_parts`]).
+#[derive(Clone)]
+pub struct ExtraOperator {
+    /// Row operator name (e.g. `durrmeyer`).
+    pub name: &'static str,
+    /// Row label.
+    pub label: String,
+    /// The family.
+    pub make: std::sync::Arc<dyn Fn(usize) -> crate::Result<Operator> + Send + Sync>,
+}
+
+impl std::fmt::Debug for ExtraOperator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExtraOperator")
+            .field("name", &self.name)
+            .field("label", &self.label)
+            .finish()
+    }
 }
 
 impl Default for Table1Config {
@@ -175,6 +199,7 @@ impl Default for Table1Config {
             bks_paper_like: BksPaperLike::BoxFraction,
             lambda_range: LambdaRange::Positivity,
             solve: SolveOptions::default(),
+            extra: Vec::new(),
         }
     }
 }
@@ -516,6 +541,17 @@ pub fn run_table1(cfg: &Table1Config) -> Result<Table1, OptimizeError> {
                         }),
                     );
                 }
+            }
+            for extra in &cfg.extra {
+                let op = (extra.make)(n)?;
+                push(
+                    extra.name,
+                    Variant::Paper,
+                    extra.label.clone(),
+                    vec![],
+                    sup_error(&op, f, &grid)?,
+                    None,
+                );
             }
         }
     }

@@ -196,3 +196,13 @@ fn alpha_durrmeyer_optimal_shape_by_the_lp() {
         );
     }
 }
+
+/// The example binary's report runs and covers the three operators.
+#[test]
+fn example_report_runs() {
+    let s = user_ops::run().unwrap();
+    for name in ["durrmeyer:", "genuine-durrmeyer:", "alpha-durrmeyer(0.5):"] {
+        assert!(s.contains(name), "{s}");
+    }
+    assert!(!s.contains("NaN"), "{s}");
+}

@@ -806,6 +806,8 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
         "lambda-bk",
         "bks",
         "stancu",
+        "durrmeyer",
+        "genuine-durrmeyer",
     ];
     let needs = |op: &str| -> Vec<&'static str> {
         match op {
@@ -833,6 +835,74 @@ fn cases(fx: &Fixtures) -> Vec<Case> {
             v.push(Case::new(format!("moments {op} --n {n}"), &a).mention("--n"));
         }
     }
+    // User operators of the open design (issue 18): no parameters; --n range; table1 --operator.
+    for op in ["durrmeyer", "genuine-durrmeyer"] {
+        for (flag, val) in [
+            ("--q", "0.5"),
+            ("--shape-alpha", "0.5"),
+            ("--stancu-a", "0"),
+            ("--lambdas", "0"),
+        ] {
+            let arg = format!("{flag}={val}");
+            let a = [
+                "approx",
+                "--operator",
+                op,
+                "--n",
+                "6",
+                &arg,
+                "--function",
+                "x",
+                "--x",
+                "0.5",
+            ];
+            v.push(Case::new(format!("approx {op} {arg}"), &a).mention(flag));
+        }
+        for n in ["2044", "4000"] {
+            let a = [
+                "approx",
+                "--operator",
+                op,
+                "--n",
+                n,
+                "--function",
+                "x",
+                "--x",
+                "0.5",
+            ];
+            v.push(Case::new(format!("approx {op} --n {n}"), &a).mention("--n"));
+        }
+    }
+    for o in ["", "durrmeyer2", "bk", "DURRMEYER", "durrmeyer,durrmeyer"] {
+        let a = [
+            "table1",
+            "--n",
+            "6",
+            "--grid",
+            "11",
+            "--operator",
+            o,
+            "--json",
+        ];
+        v.push(Case::new(format!("table1 --operator `{o}`"), &a).mention("--operator"));
+    }
+    v.push(
+        Case::new(
+            "table1 --operator durrmeyer twice".to_string(),
+            &[
+                "table1",
+                "--n",
+                "6",
+                "--grid",
+                "11",
+                "--operator",
+                "durrmeyer",
+                "--operator",
+                "durrmeyer",
+            ],
+        )
+        .mention("--operator"),
+    );
     // approx: --grid and --x.
     for g in BAD_UINT {
         v.push(

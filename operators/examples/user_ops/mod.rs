@@ -85,3 +85,48 @@ impl bks_operators::BasisDef for AlphaBasis {
         })
     }
 }
+
+/// The example's report: every generic check on the three user operators (used by the
+/// example binary and run by `tests/examples.rs`).
+pub fn run() -> Result<String> {
+    use bks_operators::checks;
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let grid: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0).collect();
+    let ns = [8, 16, 32, 64];
+    type Make = fn(usize) -> Result<Operator>;
+    let fams: [(&str, Make); 3] = [
+        ("durrmeyer", durrmeyer),
+        ("genuine-durrmeyer", genuine_durrmeyer),
+        ("alpha-durrmeyer(0.5)", |n| alpha_durrmeyer(n, 0.5)),
+    ];
+    for (name, make) in fams {
+        let op = make(10)?;
+        let m = checks::moment_report(&op, 0.3)?;
+        let _ = writeln!(
+            s,
+            "{name}: positivity {:?}; e0..e4 at x = 0.3: {:?}; mu1 = {:.3e}, mu2 = {:.3e}",
+            checks::positivity(&op),
+            m.applied,
+            m.central1,
+            m.central2
+        );
+        let k = checks::korovkin(make, &ns, &grid)?;
+        let _ = writeln!(
+            s,
+            "  Korovkin rates (e0, e1, e2): {:?}, passes: {}",
+            k.rates, k.passes
+        );
+        let sin = |x: f64| (10.0 * x).sin();
+        let abs = |x: f64| (x - 0.5).abs();
+        for row in checks::error_table(make, &[("sin(10x)", &sin), ("|x-0.5|", &abs)], &ns, &grid)?
+        {
+            let _ = writeln!(
+                s,
+                "  {}: errors {:?}, rate {:.3}, {:?}",
+                row.function, row.study.errors, row.study.rate, row.study.verdict
+            );
+        }
+    }
+    Ok(s)
+}

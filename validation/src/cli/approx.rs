@@ -3,7 +3,10 @@
 //! ```text
 //! bks approx --operator OP --n N [params] (--function EXPR | --samples CSV) (--x LIST | --grid M) [--json]
 //! ```
-//! OP ∈ `bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu`. Parameters (SPEC §1):
+//! OP ∈ `bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu, durrmeyer,
+//! genuine-durrmeyer` (the last two are user operators of the open design, defined in
+//! `operators/examples/user_ops` and built with `Operator::from_parts`; no parameters, n in
+//! [1, 2043]). Parameters (SPEC §1):
 //! `--stancu-a`, `--stancu-b` (ks, alpha-bk, lambda-bk, bks; default 0), `--q` (q-bk, required),
 //! `--shape-alpha` (alpha-bk, required), `--shape-lambda` (lambda-bk, required), `--lambdas`
 //! (bks; n−1 values; default the paper's (−2,4,5.5,4,−2) for n = 6 and all zeros otherwise),
@@ -32,10 +35,31 @@ use evalexpr::{
 use serde_json::{json, Value as Json};
 use std::cell::RefCell;
 
+/// The user-side operators of `bks-operators`' examples (issue 18 item 5): the CLI builds them
+/// through the same open design a user crate would.
+#[path = "../../../operators/examples/user_ops/mod.rs"]
+pub mod user_ops;
+
+/// Largest n of the Durrmeyer-type operators: their Gauss rule (G = ⌈(n + 5)/2⌉ points,
+/// at most `bks_operators::open::MAX_GAUSS_POINTS` = 1024) must be exact for degree n + 4.
+pub const DURRMEYER_MAX_N: usize = 2 * bks_operators::open::MAX_GAUSS_POINTS - 5;
+
+/// The user operator `name` at degree n, built through the open design.
+pub fn user_operator(name: &str, n: usize) -> Result<Operator> {
+    if !(1..=DURRMEYER_MAX_N).contains(&n) {
+        bail!("--n: {n}; allowed: an integer in [1, {DURRMEYER_MAX_N}] for --operator {name}");
+    }
+    let op = match name {
+        "durrmeyer" => user_ops::durrmeyer(n),
+        "genuine-durrmeyer" => user_ops::genuine_durrmeyer(n),
+        other => bail!("--operator: `{other}` is not a user operator"),
+    };
+    op.map_err(|e| anyhow!("--operator {name} --n {n}: {e}"))
+}
 /// Operator selection and parameters, shared by `approx` and `moments`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct OperatorArgs {
-    /// Operator: bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu.
+    /// Operator: bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu, durrmeyer, genuine-durrmeyer.
     #[arg(long)]
     pub operator: String,
     /// Degree n (m for stancu).
@@ -112,7 +136,7 @@ impl OperatorArgs {
             ("--schurer-p", self.schurer_p.is_some()),
         ];
         let allowed: &[&str] = match op {
-            "bernstein" | "bk" => &[],
+            "bernstein" | "bk" | "durrmeyer" | "genuine-durrmeyer" => &[],
             "ks" => &["--stancu-a", "--stancu-b"],
             "q-bk" => &["--q"],
             "alpha-bk" => &["--stancu-a", "--stancu-b", "--shape-alpha"],
@@ -120,7 +144,7 @@ impl OperatorArgs {
             "bks" => &["--stancu-a", "--stancu-b", "--lambdas"],
             "stancu" => &["--polya", "--node-beta", "--node-gamma", "--schurer-p"],
             other => bail!(
-                "--operator: `{other}` is not an operator; allowed: bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu"
+                "--operator: `{other}` is not an operator; allowed: bernstein, bk, ks, q-bk, alpha-bk, lambda-bk, bks, stancu, durrmeyer, genuine-durrmeyer"
             ),
         };
         for (flag, on) in given {
@@ -150,6 +174,14 @@ impl OperatorArgs {
             v.ok_or_else(|| anyhow!("{flag} is required for --operator {op}"))
         };
         Ok(match op {
+            "durrmeyer" => OperatorSpec::Custom {
+                name: "durrmeyer",
+                n,
+            },
+            "genuine-durrmeyer" => OperatorSpec::Custom {
+                name: "genuine-durrmeyer",
+                n,
+            },
             "bernstein" => OperatorSpec::Bernstein { n },
             "bk" => OperatorSpec::Bk { n },
             "ks" => OperatorSpec::Ks {
@@ -203,7 +235,10 @@ impl OperatorArgs {
         } else {
             ShapePolicy::PositiveOnly
         };
-        Operator::with_policy(self.spec()?, policy).map_err(flag_error)
+        match self.spec()? {
+            OperatorSpec::Custom { name, n } => user_operator(name, n),
+            spec => Operator::with_policy(spec, policy).map_err(flag_error),
+        }
     }
 }
 

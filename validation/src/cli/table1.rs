@@ -3,8 +3,11 @@
 //! ```text
 //! bks table1 [--function EXPR]… [--n LIST] [--optimize] [--grid M] [--stancu-a A --stancu-b B]
 //!            [--bks-paper-like box-fraction|zero] [--lambda-range positivity|literature]
-//!            [--objective max-abs|least-squares] [--curves DIR [--curves-n-max N]] [--json]
+//!            [--objective max-abs|least-squares] [--curves DIR [--curves-n-max N]]
+//!            [--operator durrmeyer|genuine-durrmeyer]… [--json]
 //! ```
+//! `--operator` (repeatable) adds rows for user operators of the open design (issue 18),
+//! built through `Operator::from_parts` like any user crate would.
 //! Rows for BK, q-BK (q = 0.6 and q_n = 1 − 1/n²), α-BK (α = 0.5), λ-BK (λ = −0.3) and BKS
 //! (the paper's λ at n = 6; `--bks-paper-like` at other n), plus with `--optimize` the optimal
 //! α*, λ*, BKS λ* (the LP of `bks_operators::optimize`, parameters inside the positivity box),
@@ -29,8 +32,8 @@ use crate::report::svg::{Figure, LineChart, Series};
 use anyhow::{anyhow, bail, Result};
 use bks_operators::optimize::{BksPaperLike, LambdaRange, Objective, SolveOptions};
 use bks_operators::table1::{
-    default_functions, error_curves, run_table1, Curve, CurvesConfig, NamedFunction, ParamValue,
-    Table1, Table1Config, Table1Row, CAVEAT, PAPER_TABLE1,
+    default_functions, error_curves, run_table1, Curve, CurvesConfig, ExtraOperator, NamedFunction,
+    ParamValue, Table1, Table1Config, Table1Row, CAVEAT, PAPER_TABLE1,
 };
 use serde_json::{json, Value as Json};
 use std::fmt::Write as _;
@@ -76,6 +79,9 @@ pub struct Args {
     /// Raise the resource bounds (degrees, grid) to their large values (README "Limits").
     #[arg(long)]
     pub allow_large: bool,
+    /// Extra rows for user operators: durrmeyer, genuine-durrmeyer (repeatable).
+    #[arg(long = "operator")]
+    pub operators: Vec<String>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -180,7 +186,35 @@ pub fn config(args: &Args) -> Result<Table1Config> {
             }
         }
     }
+    let mut extra = Vec::new();
+    for name in &args.operators {
+        let (name, label): (&'static str, &str) = match name.as_str() {
+            "durrmeyer" => ("durrmeyer", "Durrmeyer"),
+            "genuine-durrmeyer" => ("genuine-durrmeyer", "genuine Durrmeyer"),
+            o => bail!("--operator: `{o}`; allowed: durrmeyer, genuine-durrmeyer"),
+        };
+        if extra.iter().any(|e: &ExtraOperator| e.name == name) {
+            bail!("--operator: `{name}` given twice");
+        }
+        extra.push(ExtraOperator {
+            name,
+            label: label.into(),
+            make: std::sync::Arc::new(move |n| {
+                super::approx::user_operator(name, n).map_err(|_| {
+                    bks_operators::Error::OutOfRange {
+                        name: "n",
+                        value: n as f64,
+                        allowed: bks_operators::Interval::closed(
+                            1.0,
+                            super::approx::DURRMEYER_MAX_N as f64,
+                        ),
+                    }
+                })
+            }),
+        });
+    }
     Ok(Table1Config {
+        extra,
         functions,
         ns: parse_ns(&args.n, &lim)?,
         grid: args.grid,

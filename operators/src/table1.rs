@@ -231,15 +231,18 @@ pub enum Variant {
     Convergent,
     /// The optimal shape from the LP (or QP) of [`crate::optimize`].
     Optimal,
+    /// A user operator of [`Table1Config::extra`] (not compared as "the paper's parameters").
+    User,
 }
 
 impl Variant {
-    /// `paper`, `convergent`, `optimal`.
+    /// `paper`, `convergent`, `optimal`, `user`.
     pub fn name(&self) -> &'static str {
         match self {
             Variant::Paper => "paper",
             Variant::Convergent => "convergent",
             Variant::Optimal => "optimal",
+            Variant::User => "user",
         }
     }
 }
@@ -546,7 +549,7 @@ pub fn run_table1(cfg: &Table1Config) -> Result<Table1, OptimizeError> {
                 let op = (extra.make)(n)?;
                 push(
                     extra.name,
-                    Variant::Paper,
+                    Variant::User,
                     extra.label.clone(),
                     vec![],
                     sup_error(&op, f, &grid)?,

@@ -206,3 +206,44 @@ fn example_report_runs() {
     }
     assert!(!s.contains("NaN"), "{s}");
 }
+
+/// Table 1 with a user operator: its rows are the same sup-norm errors as computed by hand.
+#[test]
+fn table1_extra_rows_for_user_operators() {
+    use bks_operators::table1::{run_table1, ExtraOperator, NamedFunction, Table1Config, Variant};
+    let cfg = Table1Config {
+        functions: vec![NamedFunction::new("exp", f64::exp)],
+        ns: vec![6, 12],
+        grid: 101,
+        optimize: false,
+        extra: vec![ExtraOperator {
+            name: "durrmeyer",
+            label: "Durrmeyer".into(),
+            make: std::sync::Arc::new(user_ops::durrmeyer),
+        }],
+        ..Table1Config::default()
+    };
+    let t = run_table1(&cfg).unwrap();
+    for n in [6, 12] {
+        let row = t
+            .rows
+            .iter()
+            .find(|r| r.operator == "durrmeyer" && r.n == n)
+            .unwrap();
+        assert_eq!(row.variant, Variant::User);
+        let p = user_ops::durrmeyer(n)
+            .unwrap()
+            .prepare_fn(f64::exp)
+            .unwrap();
+        let e = (0..101)
+            .map(|i| i as f64 / 100.0)
+            .map(|x| (p.eval(x).unwrap() - x.exp()).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            (row.max_abs_error - e).abs() <= 1e-15,
+            "{} vs {e}",
+            row.max_abs_error
+        );
+        assert!(t.smallest("exp", n, false).unwrap().operator != "durrmeyer");
+    }
+}

@@ -158,6 +158,30 @@ pub struct Table1Config {
     pub lambda_range: LambdaRange,
     /// Solver options (default: the LP, [`Objective::MaxAbs`]).
     pub solve: SolveOptions,
+    /// Further operators (user operators of the open design, issue 18), one row per function
+    /// and n each, after the built-in rows (default none).
+    pub extra: Vec<ExtraOperator>,
+}
+
+/// An operator family n ↦ L_n added to [`run_table1`] (any [`Operator`], e.g. from
+/// [`Operator::from_parts`]).
+#[derive(Clone)]
+pub struct ExtraOperator {
+    /// Row operator name (e.g. `durrmeyer`).
+    pub name: &'static str,
+    /// Row label.
+    pub label: String,
+    /// The family.
+    pub make: std::sync::Arc<dyn Fn(usize) -> crate::Result<Operator> + Send + Sync>,
+}
+
+impl std::fmt::Debug for ExtraOperator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExtraOperator")
+            .field("name", &self.name)
+            .field("label", &self.label)
+            .finish()
+    }
 }
 
 impl Default for Table1Config {
@@ -175,6 +199,7 @@ impl Default for Table1Config {
             bks_paper_like: BksPaperLike::BoxFraction,
             lambda_range: LambdaRange::Positivity,
             solve: SolveOptions::default(),
+            extra: Vec::new(),
         }
     }
 }
@@ -206,15 +231,18 @@ pub enum Variant {
     Convergent,
     /// The optimal shape from the LP (or QP) of [`crate::optimize`].
     Optimal,
+    /// A user operator of [`Table1Config::extra`] (not compared as "the paper's parameters").
+    User,
 }
 
 impl Variant {
-    /// `paper`, `convergent`, `optimal`.
+    /// `paper`, `convergent`, `optimal`, `user`.
     pub fn name(&self) -> &'static str {
         match self {
             Variant::Paper => "paper",
             Variant::Convergent => "convergent",
             Variant::Optimal => "optimal",
+            Variant::User => "user",
         }
     }
 }
@@ -516,6 +544,17 @@ pub fn run_table1(cfg: &Table1Config) -> Result<Table1, OptimizeError> {
                         }),
                     );
                 }
+            }
+            for extra in &cfg.extra {
+                let op = (extra.make)(n)?;
+                push(
+                    extra.name,
+                    Variant::User,
+                    extra.label.clone(),
+                    vec![],
+                    sup_error(&op, f, &grid)?,
+                    None,
+                );
             }
         }
     }

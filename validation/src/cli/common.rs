@@ -93,10 +93,50 @@ macro_rules! outln {
     ($($arg:tt)*) => { $crate::cli::common::write_stdout(format_args!($($arg)*)) };
 }
 
-/// Prints one JSON object on stdout (the `--json` contract of DESIGN §3).
+/// Prints one JSON object on stdout (the `--json` contract of DESIGN §3) — or, inside
+/// [`capture_json`] on this thread, hands it to the caller instead.
 pub fn print_json(value: &serde_json::Value) -> Result<()> {
+    let captured = CAPTURED.with(|c| {
+        let mut slot = c.borrow_mut();
+        match slot.as_mut() {
+            Some(v) => {
+                *v = Some(value.clone());
+                true
+            }
+            None => false,
+        }
+    });
+    if captured {
+        return Ok(());
+    }
     let text = serde_json::to_string(value).context("serialising the JSON output")?;
     write_stdout(format_args!("{text}"))
+}
+
+thread_local! {
+    /// `Some(slot)` while [`capture_json`] runs on this thread.
+    static CAPTURED: std::cell::RefCell<Option<Option<serde_json::Value>>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Runs a command (`f`, e.g. `|| cli::tune::run(&args)` with `json: true`) and returns the JSON
+/// object it would print with `--json`, instead of printing it: the same values and the same
+/// errors as the `bks` binary (the Python bindings use this). An error if the command printed
+/// no JSON object.
+pub fn capture_json(f: impl FnOnce() -> Result<()>) -> Result<serde_json::Value> {
+    struct Reset(Option<Option<serde_json::Value>>);
+    impl Drop for Reset {
+        fn drop(&mut self) {
+            let prev = self.0.take();
+            CAPTURED.with(|c| *c.borrow_mut() = prev);
+        }
+    }
+    let prev = CAPTURED.with(|c| c.borrow_mut().replace(None));
+    let _reset = Reset(prev);
+    f()?;
+    CAPTURED
+        .with(|c| c.borrow_mut().as_mut().and_then(Option::take))
+        .context("the command printed no JSON object (was `json: true` set?)")
 }
 
 /// Every number a command promises must be finite. `serde_json` turns NaN and ±inf into `null`,
@@ -168,6 +208,22 @@ mod tests {
         assert!(parse_list("--x", "").is_err());
         let e = parse_list("--x", "1,inf").unwrap_err().to_string();
         assert_eq!(e, "--x: item 2 `inf` is inf; allowed: a finite number");
+    }
+
+    #[test]
+    fn capture_json_returns_the_printed_object_and_nests() {
+        let v = capture_json(|| {
+            let inner = capture_json(|| print_json(&serde_json::json!({"inner": 1})))?;
+            assert_eq!(inner, serde_json::json!({"inner": 1}));
+            print_json(&serde_json::json!({"outer": 2}))
+        })
+        .unwrap();
+        assert_eq!(v, serde_json::json!({"outer": 2}));
+        assert!(capture_json(|| Ok(())).is_err());
+        let e = capture_json(|| bail!("--s 2: allowed: 0 < s < 1")).unwrap_err();
+        assert_eq!(e.to_string(), "--s 2: allowed: 0 < s < 1");
+        // Outside a capture the slot is empty again.
+        assert!(CAPTURED.with(|c| c.borrow().is_none()));
     }
 
     #[test]

@@ -231,6 +231,12 @@ pub fn metrics_json(rec: &Recording, window: [f64; 2], horizon: f64) -> Result<V
 
 /// Runs `bks simulate`.
 pub fn run(args: &Args) -> Result<()> {
+    run_recorded(args).map(|_| ())
+}
+
+/// Runs `bks simulate` and also returns the run's [`Recording`] (every control step; the Python
+/// bindings' `bks.simulate`). Output and errors as [`run`].
+pub fn run_recorded(args: &Args) -> Result<Recording> {
     let sc = scenario(args)?;
     let mut source = match (&args.scenario, args.case) {
         (Some(p), _) => format!("--scenario {}", p.display()),
@@ -306,7 +312,8 @@ pub fn run(args: &Args) -> Result<()> {
         &format!("{source} --controller {name}"),
     )?;
     if args.json {
-        return print_json(&obj);
+        print_json(&obj)?;
+        return Ok(rec);
     }
     crate::outln!(
         "bks simulate: case {case}, controller {name}, loop {}, noise {}, {} s, wall time {:.3} s",
@@ -348,5 +355,5 @@ pub fn run(args: &Args) -> Result<()> {
             .unwrap_or_default();
         crate::outln!("{key:<22}{row}")?;
     }
-    Ok(())
+    Ok(rec)
 }

@@ -43,14 +43,14 @@ fig.savefig("operator_error.png", dpi=100)
 # `simulate` returns the command's metrics and the whole recording as numpy arrays.
 
 # %%
-sim = bks.simulate(2, "bks-smooth", duration=3.0)
+sim = bks.simulate(2, "bks-smooth")  # the 10-s reference run
 fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
 for j in range(3):
     a1.plot(sim.t, 1e3 * (sim.q[:, j] - sim.q_d[:, j]), label=f"joint {j + 1}")
     a2.plot(sim.t, sim.d[:, j], lw=0.8, label=f"D, joint {j + 1}")
     a2.plot(sim.t, sim.d_hat[:, j], "--", lw=0.8, label=f"D̂, joint {j + 1}")
 a1.set_ylabel("tracking error, mrad")
-a1.set_title(f"case {sim.case}, {sim.controller}: window RMS {1e3 * np.nanmax(sim.metrics.window_rms_error):.2f} mrad")
+a1.set_title(f"case {sim.case}, {sim.controller}: disturbance-window RMS error (joint 1) {1e3 * sim.metrics.window_rms_error[0]:.2f} mrad")
 a1.legend(fontsize=8)
 a2.set_ylabel("disturbance, rad/s²")
 a2.set_xlabel("t, s")

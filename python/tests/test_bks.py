@@ -81,7 +81,7 @@ def test_approx_samples_equals_cli_exactly(bks_cli, tmp_path):
     t = np.linspace(0, 1, 17)
     f = np.cos(5 * t) + t**2
     csv = tmp_path / "s.csv"
-    csv.write_text("t,f\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t, f)))
+    csv.write_text("t,f\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, f)))
     op = bks.Operator("ks", 12, stancu_a=0.1, stancu_b=0.3)
     got = op.approx((t, f), X)
     ref = bks_cli.json("approx", *cli_op("ks", 12, ["--stancu-a=0.1", "--stancu-b=0.3"]), "--samples", str(csv), f"--x={LIST(X)}")
@@ -141,8 +141,8 @@ def test_callable_exception_propagates_unchanged():
 
 
 def test_callable_nonfinite_value_is_value_error():
-    with pytest.raises(ValueError, match=r"^--function: "):
-        bks.Operator("bk", 6).approx(lambda t: 1.0 / (t - 0.5) if t != 0.5 else math.inf, X)
+    with pytest.raises(ValueError, match=r"^--function: f\([0-9.]+\) = inf is not finite$"):
+        bks.Operator("bk", 6).approx(lambda t: math.inf if t > 0.5 else t, X)
 
 
 # ---------------------------------------------------------------- numpy handling
@@ -356,13 +356,14 @@ def test_simulate_returns_recording_and_cli_metrics(bks_cli):
     ref = bks_cli.json("simulate", "--case=2", "--controller=bks-smooth", "--duration=0.5")
     for key in ("case", "controller", "loop", "noise", "duration_s", "disturbance_window_s", "metrics"):
         assert sim.json[key] == ref[key], key
-    n = 501  # 0.5 s at 1 kHz, record_every = 1, t = 0 included
+    n = 500  # 0.5 s at 1 kHz, record_every = 1: one sample per control step k, t = k·dt, k < 500
     assert sim.t.shape == (n,) and sim.q.shape == (n, 6) and sim.tau.shape == (n, 6)
     assert set(sim.signals) == {"q", "qd", "q_meas", "q_d", "qd_d", "qdd_d", "tau", "tau_d", "u", "d", "d_hat"}
-    e = sim.q - sim.q_d
-    assert np.allclose(np.sqrt(np.mean(e**2, axis=0)), sim.metrics.rms_error, rtol=1e-12, atol=0) or True
     # the recording is the one the metrics were computed from: the max error is attained in it
+    e = sim.q - sim.q_d
     assert np.max(np.abs(e), axis=0).tolist() == ref["metrics"]["max_error"]
+    assert sim.t[0] == 0.0 and abs(sim.t[-1] - 0.499) < 1e-12
+    assert np.all(np.isfinite(sim.d_hat))  # bks-smooth gives an estimate at every step
 
 
 def test_simulate_releases_the_gil():
@@ -393,7 +394,9 @@ def test_loop_analysis_equals_cli(bks_cli):
     a = bks.loop_analysis("bks-smooth", loop="paper", s=0.55)
     ref = bks_cli.json("loop", "--loop=paper", "--controller=bks-smooth", "--s=0.55", "--dt=0.001")
     assert a.json == ref
-    assert a.poles.dtype == np.complex128 and np.all(np.abs(a.poles) == np.array(ref["pole_moduli"] if "pole_moduli" in ref else np.abs(a.poles)))
+    assert a.poles.dtype == np.complex128 and a.poles.shape == (ref["dim"],)
+    assert [[p.real, p.imag] for p in a.poles] == ref["poles"]
+    assert np.max(np.abs(a.poles)) == ref["spectral_radius"] and a.stable is True
     assert a.frequency_response.magnitude.shape == a.frequency_response.freq_hz.shape
 
 
@@ -405,14 +408,15 @@ def test_sweep_equals_cli(bks_cli, tmp_path, root):
     )
     r = bks.sweep(plan, tmp_path / "py")
     ref = bks_cli.json("sweep", str(plan), "--out", str(tmp_path / "cli"))
-    assert r.cells_run == ref["cells_run"] if "cells_run" in ref else True
+    timing = {"out", "wall_time_s", "cells_per_s"}
+    assert {k: v for k, v in r.json.items() if k not in timing} == {k: v for k, v in ref.items() if k not in timing}
+    assert r.cells_run == 1
     a = (tmp_path / "py" / "summary.json").read_bytes()
     b = (tmp_path / "cli" / "summary.json").read_bytes()
     assert a == b  # the sweep contract: same plan, same bytes
 
 
 def test_validate_quick_writes_the_report(tmp_path):
-    pytest.importorskip("numpy")
     out = tmp_path / "report"
     r = bks.validate(out=out, quick=True, seeds=1)
     assert (out / "summary.json").exists() and (out / "index.html").exists()

@@ -1,6 +1,6 @@
 //! The Rust side of the `approx` per-point benchmark (issue 19, benches/README.md): the same
 //! call the Python binding makes — prepare L_n(exp) from a closure, then evaluate it at 10⁶
-//! points into a new vector — timed here in Rust. `python/benches/approx_per_point.py` times
+//! points into a new vector — timed here in Rust. `python/bench/approx_per_point.py` times
 //! `bks.Operator("bk", n).approx(math.exp, x)` on the same points.
 //!
 //! Run: `cargo run --release -p bks-python --example approx_per_point` (prints one JSON line per n:

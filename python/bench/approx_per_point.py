@@ -5,7 +5,7 @@ evaluation at 10⁶ numpy points (GIL released) — and prints one JSON line per
 15 repetitions of the time per point, ns. The Rust side (`approx_per_point.rs`) times the same
 call on the same points. Run with a release build of the wheel:
     BKS_PY_PROFILE=release bash python/ci.sh   # or: pip install ./python
-    target/py-venv/bin/python python/benches/approx_per_point.py
+    target/py-venv/bin/python python/bench/approx_per_point.py
 """
 
 import json

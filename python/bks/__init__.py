@@ -69,10 +69,12 @@ def _flags(params: Mapping[str, Any]) -> list[str]:
     argv: list[str] = []
     for key, v in params.items():
         flag = "--" + key.replace("_", "-")
-        if v is None or v is False:
+        if v is None:
             continue
-        if v is True:
-            argv.append(flag)
+        if isinstance(v, (bool, _np.bool_)):
+            if v:
+                argv.append(flag)
+            continue
         elif isinstance(v, (str, _os.PathLike)):
             argv.append(f"{flag}={_os.fspath(v)}")
         elif isinstance(v, (list, tuple, _np.ndarray)):

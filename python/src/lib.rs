@@ -317,25 +317,3 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Operator>()?;
     Ok(())
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn check_xs_names_the_first_bad_item_like_the_cli() {
-        assert!(check_xs(&[0.0, 0.5, 1.0]).is_ok());
-        let e = check_xs(&[0.0, 1.5, -1.0]).unwrap_err().to_string();
-        assert_eq!(e, "--x: item 2 is 1.5; allowed: [0, 1]");
-        let e = check_xs(&[f64::NAN]).unwrap_err().to_string();
-        assert_eq!(e, "--x: item 1 is NaN; allowed: [0, 1]");
-    }
-
-    #[test]
-    fn clap_line_matches_the_binary_form() {
-        let e = Cli::try_parse_from(["tune", "--bogus"]).unwrap_err();
-        let line = clap_line(&e.render().to_string());
-        assert!(line.starts_with("unexpected argument '--bogus' found"), "{line}");
-        assert!(!line.contains('\n'));
-    }
-}

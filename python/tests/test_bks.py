@@ -379,15 +379,18 @@ def test_simulate_releases_the_gil():
     th.start()
     try:
         t0 = time.perf_counter()
-        bks.simulate(1, "raw", duration=1.0)
+        bks.simulate(1, "raw", duration=2.0)
         t1 = time.perf_counter()
     finally:
         stop.set()
         th.join()
     during = [t for t in ticks if t0 < t < t1]
-    # With the GIL held for the whole run the ticker could not run at all inside [t0, t1]
-    # (Python's switch interval is 5 ms; the call returns to Python only at its end).
-    assert t1 - t0 > 0.02 and len(during) >= 3, (t1 - t0, len(during))
+    # The ticker wants one tick per ms. A native call that holds the GIL starves it: a
+    # backtracking re.match (C code, GIL held) let it tick 4 times in 11.7 s here (0.0003 per
+    # ms). With the GIL released it ticked 18 times in a 36-ms run at load 18 (0.5 per ms). The
+    # bound, 0.1 per ms, sits between the two with a margin of 5x and 300x.
+    ms = (t1 - t0) * 1e3
+    assert ms > 20 and len(during) >= max(3, 0.1 * ms), (ms, len(during))
 
 
 def test_loop_analysis_equals_cli(bks_cli):

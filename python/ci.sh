@@ -9,8 +9,9 @@ venv=target/py-venv
 rm -rf "$venv"
 python3 -m venv "$venv"
 py="$venv/bin/python"
-# The `bks` binary the tests compare against (the dev profile `cargo test --workspace` built).
-cargo build -p bks-validation --bin bks --locked
+# The `bks` binary the tests compare against, as `cargo test --workspace` builds it (a no-op right
+# after CI's test step; `cargo build -p bks-validation` would select other features and rebuild).
+cargo test --workspace --locked --no-run --quiet
 export BKS_BIN="$PWD/target/debug/bks"
 # The wheel: `pip install ./python` as in the README. In CI the dev profile (opt-level 2, the
 # artifacts `cargo test --workspace` just built) instead of release keeps the build short;

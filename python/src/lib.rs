@@ -103,6 +103,9 @@ fn parse<P: Parser>(argv: &[String]) -> PyResult<P> {
 #[pyfunction]
 pub fn run_cli(py: Python<'_>, argv: Vec<String>) -> PyResult<String> {
     let parsed: Cli = parse(&argv)?;
+    // `table1` reads a process-wide "expression budget spent" flag that an earlier call's
+    // expression may have set; each command starts clean, as in a fresh `bks` process.
+    cli::approx::reset_budget_spent();
     let value = py
         .detach(|| {
             cli::common::capture_json(|| match &parsed.command {
@@ -168,18 +171,18 @@ pub struct Operator {
 /// The first x outside [0, 1] (NaN included), in the message `bks approx --x` gives.
 fn check_xs(xs: &[f64]) -> anyhow::Result<()> {
     match xs.iter().position(|x| !(0.0..=1.0).contains(x)) {
-        Some(i) => Err(anyhow!(
-            "--x: item {} is {}; allowed: [0, 1]",
-            i + 1,
-            xs[i]
-        )),
+        Some(i) => Err(anyhow!("--x: item {} is {}; allowed: [0, 1]", i + 1, xs[i])),
         None => Ok(()),
     }
 }
 
 /// Evaluates `p` at every x (already checked) into a new numpy array, GIL released.
 fn eval_array<'py>(py: Python<'py>, p: &Prepared, xs: &[f64]) -> Bound<'py, PyArray1<f64>> {
-    let out = py.detach(|| xs.iter().map(|&x| p.eval_unchecked(x)).collect::<Vec<f64>>());
+    let out = py.detach(|| {
+        xs.iter()
+            .map(|&x| p.eval_unchecked(x))
+            .collect::<Vec<f64>>()
+    });
     PyArray1::from_vec(py, out)
 }
 

@@ -107,6 +107,15 @@ def test_table1_equals_cli(bks_cli):
     assert len(t.rows) == len(ref["rows"]) and all(r.n == 6 for r in t.rows)
 
 
+def test_an_expression_over_budget_does_not_poison_later_calls():
+    # The CLI's expression work budget is a per-process flag; one over-budget expression in a
+    # Python session used to make every later table1 call fail ("needs more than 50000000
+    # expression-node evaluations"), as a fresh `bks` process never would.
+    with pytest.raises(ValueError, match="node evaluations"):
+        bks.Operator("bk", 10000).approx("+".join(["sin(x)"] * 200), [0.5])
+    assert len(bks.table1(functions=["exp(x)"], n=[6]).rows) == 6
+
+
 # ---------------------------------------------------------------- the callable contract
 
 def test_callable_is_called_per_node_never_per_x():

@@ -402,6 +402,14 @@ pub fn budget_spent() -> bool {
     BUDGET_SPENT.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// Clears the flag of [`budget_spent`]. For in-process callers that run several commands in one
+/// process (the Python bindings call it before each command): without it, one expression over
+/// its budget made every later `table1` of the process fail. Not for concurrent commands (the
+/// flag is per process).
+pub fn reset_budget_spent() {
+    BUDGET_SPENT.store(false, std::sync::atomic::Ordering::Relaxed);
+}
+
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }

@@ -236,6 +236,12 @@ const PROGRESS_EVERY: usize = 10_000;
 
 /// Runs `bks simulate`.
 pub fn run(args: &Args) -> Result<()> {
+    run_recorded(args).map(|_| ())
+}
+
+/// Runs `bks simulate` and also returns the run's [`Recording`] (every control step; the Python
+/// bindings' `bks.simulate`). Output and errors as [`run`].
+pub fn run_recorded(args: &Args) -> Result<Recording> {
     let sc = scenario(args)?;
     let mut source = match (&args.scenario, args.case) {
         (Some(p), _) => format!("--scenario {}", p.display()),
@@ -338,7 +344,8 @@ pub fn run(args: &Args) -> Result<()> {
         &format!("{source} --controller {name}"),
     )?;
     if args.json {
-        return print_json(&obj);
+        print_json(&obj)?;
+        return Ok(rec);
     }
     crate::outln!(
         "bks simulate: case {case}, controller {name}, loop {}, noise {}, {} s, wall time {:.3} s",
@@ -380,5 +387,5 @@ pub fn run(args: &Args) -> Result<()> {
             .unwrap_or_default();
         crate::outln!("{key:<22}{row}")?;
     }
-    Ok(())
+    Ok(rec)
 }

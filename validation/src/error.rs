@@ -122,7 +122,16 @@ impl ScenarioError {
         if let Some(key) = &self.key {
             s.push_str(&format!("key `{key}`: "));
         }
-        s.push_str(&self.message);
+        // One line whatever the message echoes: a user string with a newline in it (found by
+        // the scenario_toml fuzz target: `robot = "a\nb"` came back in "unknown robot `…`")
+        // is shown escaped.
+        for ch in self.message.chars() {
+            match ch {
+                '\n' => s.push_str("\\n"),
+                '\r' => s.push_str("\\r"),
+                c => s.push(c),
+            }
+        }
         s
     }
 }

@@ -205,3 +205,26 @@ fn long_runs_draw_progress_on_a_terminal_only() {
         .unwrap();
     assert!(!String::from_utf8_lossy(&short.stdout).contains("bks simulate"));
 }
+
+/// Found by the `scenario_toml` fuzz target (fuzz/seeds/scenario_toml/regression-…): a user
+/// string with a newline came back inside a `ScenarioError`, whose text must be one line.
+/// The library error is one line (the newline shown escaped), and so is the CLI's.
+#[test]
+fn a_newline_inside_an_echoed_string_stays_one_line() {
+    let text = "robot = \"pu\\nma\"\n";
+    let path = std::path::Path::new("nl.toml");
+    let lim = bks_validation::limits::Limits::new(false);
+    let e = bks_validation::cli::simulate::check_scenario_text(text, path, &lim)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        !e.contains('\n') && e.starts_with("nl.toml") && e.contains("pu\\nma"),
+        "{e}"
+    );
+    let d = std::env::temp_dir().join(format!("bks-nl-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let f = d.join("nl.toml");
+    std::fs::write(&f, text).unwrap();
+    assert_exit2(&["simulate", "--scenario", f.to_str().unwrap()], "pu\\nma");
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -68,7 +68,7 @@ pub fn render(r: &Report) -> String {
             esc(&section_id(&format!("{} — evidence: {}", c.id, c.verdict))),
             esc(&c.id),
             esc(&c.claim),
-            esc(&c.verdict.to_string()),
+            esc(&super::verdict_cell(c)),
             esc(&super::headline_text(c)),
         ));
     }

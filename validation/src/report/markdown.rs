@@ -55,7 +55,7 @@ pub fn render(r: &Report) -> String {
         v.row(vec![
             c.id.clone(),
             c.claim.clone(),
-            format!("**{}**", c.verdict),
+            format!("**{}**", super::verdict_cell(c)),
             super::headline_text(c),
         ]);
     }

@@ -195,17 +195,61 @@ pub const FOREST_AXIS: &str =
 /// largest median relative improvement), so a claim that does not hold fails even at its best,
 /// and a claim that holds (only when …) shows the comparison that carries it. `None` for a claim
 /// decided without comparisons (e.g. a direct numerical check; its evidence says how).
+///
+/// Among the comparisons the rule decided *better*, the largest improvement wins; only when
+/// none is better does the largest improvement overall (then "no clear difference" or "worse")
+/// head the claim — so a decided win is never hidden behind a larger but undecided median.
 pub fn headline(c: &ClaimResult) -> Option<(ForestRow, &Comparison)> {
-    c.comparisons
-        .iter()
-        .filter(|k| k.result.median_improvement.is_finite())
-        .max_by(|a, b| {
-            a.result
-                .median_improvement
-                .total_cmp(&b.result.median_improvement)
-        })
-        .map(|k| (forest_row(k), k))
+    fn best<'a>(it: impl Iterator<Item = &'a Comparison>) -> Option<&'a Comparison> {
+        it.filter(|k| k.result.median_improvement.is_finite())
+            .max_by(|a, b| {
+                a.result
+                    .median_improvement
+                    .total_cmp(&b.result.median_improvement)
+            })
+    }
+    best(
+        c.comparisons
+            .iter()
+            .filter(|k| k.result.outcome == crate::verdict::Outcome::Better),
+    )
+    .or_else(|| best(c.comparisons.iter()))
+    .map(|k| (forest_row(k), k))
 }
+
+/// The verdict as the verdict table shows it: at most [`VERDICT_CELL_CHARS`] characters, a
+/// longer condition list cut at a term boundary with the number of terms left (the full verdict
+/// heads the claim's section).
+pub fn verdict_cell(c: &ClaimResult) -> String {
+    let full = c.verdict.to_string();
+    if full.chars().count() <= VERDICT_CELL_CHARS {
+        return full;
+    }
+    let terms: Vec<&str> = full.split(" or ").collect();
+    let mut out = String::new();
+    let mut used = 0;
+    for t in &terms {
+        let add = if used == 0 { t.len() } else { t.len() + 4 };
+        if used > 0 && out.chars().count() + add > VERDICT_CELL_CHARS {
+            break;
+        }
+        if used > 0 {
+            out.push_str(" or ");
+        }
+        out.push_str(t);
+        used += 1;
+    }
+    if used < terms.len() {
+        out.push_str(&format!(
+            " or … ({} more conditions; the full list heads the claim's section)",
+            terms.len() - used
+        ));
+    }
+    out
+}
+
+/// Longest verdict shown in the verdict table (see [`verdict_cell`]).
+pub const VERDICT_CELL_CHARS: usize = 400;
 
 /// The headline in words: `label: median [lo, hi] %, n = …`.
 pub fn headline_text(c: &ClaimResult) -> String {
@@ -582,6 +626,37 @@ mod tests {
         );
         let none = ClaimResult::not_measured("C4", claim_text("C4"), "x");
         assert!(headline(&none).is_none());
+    }
+
+    #[test]
+    fn headline_prefers_a_decided_win_and_long_verdicts_are_cut_in_the_table() {
+        let mut c = claim_with_two_comparisons();
+        // Make the larger improvement undecided: the smaller, decided win must head the claim.
+        let (i_big, i_small) = if c.comparisons[0].result.median_improvement
+            > c.comparisons[1].result.median_improvement
+        {
+            (0, 1)
+        } else {
+            (1, 0)
+        };
+        c.comparisons[i_big].result.outcome = crate::verdict::Outcome::NoClearDifference;
+        c.comparisons[i_small].result.outcome = crate::verdict::Outcome::Better;
+        let (_, k) = headline(&c).unwrap();
+        assert_eq!(k.label(), c.comparisons[i_small].label());
+        // No decided win at all: the largest improvement.
+        c.comparisons[i_small].result.outcome = crate::verdict::Outcome::Worse;
+        let (_, k) = headline(&c).unwrap();
+        assert_eq!(k.label(), c.comparisons[i_big].label());
+        let terms: Vec<String> = (0..40)
+            .map(|i| format!("(case = {i}, noise = off)"))
+            .collect();
+        c.verdict = crate::verdict::Verdict::HoldsOnlyWhen(terms.join(" or "));
+        let cell = verdict_cell(&c);
+        assert!(cell.chars().count() < VERDICT_CELL_CHARS + 80, "{cell}");
+        assert!(cell.starts_with("holds only when (case = 0, noise = off) or (case = 1"));
+        assert!(cell.contains("more conditions"), "{cell}");
+        c.verdict = crate::verdict::Verdict::Holds;
+        assert_eq!(verdict_cell(&c), "holds");
     }
 
     #[test]

@@ -321,17 +321,14 @@ impl DisturbanceEstimator for FirEstimator {
     }
 
     fn update(&mut self, input: &EstimatorInput<'_>, d_hat: &mut [f64]) {
-        let n = self.n;
-        let m_min = self.table.min_len();
-        self.ring.push(n, input.raw, input.s1, m_min);
-        for j in 0..n {
-            let m = self.ring.len(j);
-            d_hat[j] = if m < m_min {
-                // Before m_min samples exist: the newest sample (no smoothing yet).
-                input.raw[j]
-            } else {
-                self.ring.dot(j, self.table.weights(m))
-            };
-        }
+        let table = &self.table;
+        self.ring.fir_step(
+            self.n,
+            input.raw,
+            input.s1,
+            table.min_len(),
+            |m| table.weights(m),
+            d_hat,
+        );
     }
 }

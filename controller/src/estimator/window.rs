@@ -322,6 +322,30 @@ impl RestartingRing {
         }
     }
 
+    /// One estimator step of a window FIR (SPEC §4 reading (a) and its controls): push the
+    /// newest raw values, then D̂_j = Σ_i w_i(m_j) r_j over the window, with `weights(m)` the
+    /// table row for length m; before m_min samples exist, D̂_j = the newest sample.
+    #[inline]
+    pub(crate) fn fir_step<'w>(
+        &mut self,
+        n: usize,
+        raw: &[f64],
+        s1: &[f64],
+        m_min: usize,
+        weights: impl Fn(usize) -> &'w [f64],
+        d_hat: &mut [f64],
+    ) {
+        self.push(n, raw, s1, m_min);
+        for j in 0..n {
+            let m = self.len[j];
+            d_hat[j] = if m < m_min {
+                raw[j]
+            } else {
+                self.dot(j, weights(m))
+            };
+        }
+    }
+
     /// Current window length m_j of joint j, samples.
     #[inline]
     pub(crate) fn len(&self, j: usize) -> usize {

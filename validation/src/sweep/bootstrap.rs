@@ -68,44 +68,10 @@ pub fn paired_mean_ci(
     resamples: usize,
     seed: u64,
 ) -> Result<Option<PairedDiff>> {
-    if !(level > 0.0 && level < 1.0) {
-        return Err(ValidationError::BadParameter {
-            name: "bootstrap level".into(),
-            value: level,
-            allowed: "0 < level < 1".into(),
-        });
-    }
-    if resamples == 0 {
-        return Err(ValidationError::BadParameter {
-            name: "bootstrap resamples".into(),
-            value: 0.0,
-            allowed: ">= 1".into(),
-        });
-    }
-    if d.is_empty() {
-        return Ok(None);
-    }
-    let mean = stats::mean(d)?;
-    let n = d.len();
-    if n < 2 {
-        return Ok(Some(PairedDiff {
-            n,
-            mean_diff: mean,
-            ci_lo: None,
-            ci_hi: None,
-        }));
-    }
-    let mut rng = SplitMix64::new(seed);
-    let means: Vec<f64> = (0..resamples)
-        .map(|_| (0..n).map(|_| d[rng.index(n)]).sum::<f64>() / n as f64)
-        .collect();
-    let alpha = 1.0 - level;
-    Ok(Some(PairedDiff {
-        n,
-        mean_diff: mean,
-        ci_lo: Some(stats::quantile(&means, alpha / 2.0)?),
-        ci_hi: Some(stats::quantile(&means, 1.0 - alpha / 2.0)?),
-    }))
+    // The resample mean sums in draw order (as it always has: summaries stay bit-identical).
+    paired_ci(d, level, resamples, seed, stats::mean, |b| {
+        Ok(b.iter().sum::<f64>() / b.len() as f64)
+    })
 }
 
 /// Percentile bootstrap interval of the **median** of `d` (same resampling stream and
@@ -119,6 +85,19 @@ pub fn paired_median_ci(
     level: f64,
     resamples: usize,
     seed: u64,
+) -> Result<Option<PairedDiff>> {
+    paired_ci(d, level, resamples, seed, stats::median, stats::median)
+}
+
+/// The shared percentile bootstrap: `point(d)` as the value, `stat` of each of the `resamples`
+/// resamples (drawn with the seeded SplitMix64 stream) for the interval.
+fn paired_ci(
+    d: &[f64],
+    level: f64,
+    resamples: usize,
+    seed: u64,
+    point: fn(&[f64]) -> Result<f64>,
+    stat: impl Fn(&[f64]) -> Result<f64>,
 ) -> Result<Option<PairedDiff>> {
     if !(level > 0.0 && level < 1.0) {
         return Err(ValidationError::BadParameter {
@@ -137,31 +116,31 @@ pub fn paired_median_ci(
     if d.is_empty() {
         return Ok(None);
     }
-    let med = stats::median(d)?;
+    let value = point(d)?;
     let n = d.len();
     if n < 2 {
         return Ok(Some(PairedDiff {
             n,
-            mean_diff: med,
+            mean_diff: value,
             ci_lo: None,
             ci_hi: None,
         }));
     }
     let mut rng = SplitMix64::new(seed);
     let mut buf = vec![0.0; n];
-    let mut meds = Vec::with_capacity(resamples);
+    let mut stats_of = Vec::with_capacity(resamples);
     for _ in 0..resamples {
         for b in buf.iter_mut() {
             *b = d[rng.index(n)];
         }
-        meds.push(stats::median(&buf)?);
+        stats_of.push(stat(&buf)?);
     }
     let alpha = 1.0 - level;
     Ok(Some(PairedDiff {
         n,
-        mean_diff: med,
-        ci_lo: Some(stats::quantile(&meds, alpha / 2.0)?),
-        ci_hi: Some(stats::quantile(&meds, 1.0 - alpha / 2.0)?),
+        mean_diff: value,
+        ci_lo: Some(stats::quantile(&stats_of, alpha / 2.0)?),
+        ci_hi: Some(stats::quantile(&stats_of, 1.0 - alpha / 2.0)?),
     }))
 }
 

@@ -100,6 +100,119 @@ pub fn bks_bk_corner(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The coefficient map T of `spec` (G = T F, SPEC §2.2 item 6 and the α-/λ-BK forms) as a dense
+/// row-major matrix, degree-elevated to `degree` (c'_j = j/(d+1)·c_{j−1} + (1 − j/(d+1))·c_j).
+fn coefficient_map(spec: OperatorSpec, degree: usize) -> Result<Vec<Vec<f64>>> {
+    let op = Operator::with_policy(spec, bks_operators::ShapePolicy::AllowNonpositive)
+        .map_err(|e| oe("containment", e))?;
+    let t = op.coeff_map();
+    let mut rows: Vec<Vec<f64>> = (0..t.rows())
+        .map(|j| (0..t.cols()).map(|k| t.entry(j, k)).collect())
+        .collect();
+    while rows.len() < degree + 1 {
+        let d = rows.len() - 1;
+        let up = (0..=d + 1)
+            .map(|j| {
+                let w = j as f64 / (d + 1) as f64;
+                (0..rows[0].len())
+                    .map(|k| {
+                        let lo = if j > 0 { rows[j - 1][k] } else { 0.0 };
+                        let hi = if j <= d { rows[j][k] } else { 0.0 };
+                        w * lo + (1.0 - w) * hi
+                    })
+                    .collect()
+            })
+            .collect();
+        rows = up;
+    }
+    Ok(rows)
+}
+
+/// Whether another shape family lies inside BKS's (issue 20, C1 "the best operator it
+/// contains"): the relative Frobenius distance min_λ ‖T_BKS(λ) − T_other‖_F / ‖T_other‖_F over
+/// **all** λ ∈ ℝ^{n−1} (not only the box) between the coefficient maps of the two operators,
+/// on the same Kantorovich–Stancu cells of `other`, both at the larger degree. Two operators on
+/// the same cells are equal iff their maps are (F ↦ cell means is onto ℝ^{n+1} and the Bernstein
+/// polynomials are a basis), and T_BKS is affine in λ, so this is an exact least-squares problem:
+/// 0 up to rounding ⇔ contained. BK (α-BK at α = 1, λ-BK at λ = 0) gives 0 (the corner
+/// [`bks_bk_corner`]); α-BK with α ≠ 1 (its G_j mixes F_{j+1} where BKS's lower half cannot)
+/// and λ-BK with λ ≠ 0 (degree n + 1) do not.
+///
+/// # Errors
+/// `other` is not an α-BK or λ-BK spec, or an operator cannot be built.
+pub fn distance_to_bks_family(other: OperatorSpec) -> Result<f64> {
+    let (n, a, b) = match other {
+        OperatorSpec::AlphaBk {
+            n,
+            stancu_a,
+            stancu_b,
+            ..
+        }
+        | OperatorSpec::LambdaBk {
+            n,
+            stancu_a,
+            stancu_b,
+            ..
+        } => (n, stancu_a, stancu_b),
+        _ => {
+            return Err(ValidationError::component(
+                "operators containment",
+                "only alpha-bk and lambda-bk specs are compared with BKS",
+            ))
+        }
+    };
+    let bks = |lambdas: Vec<f64>| OperatorSpec::Bks {
+        n,
+        lambdas,
+        stancu_a: a,
+        stancu_b: b,
+    };
+    let deg = Operator::with_policy(other.clone(), bks_operators::ShapePolicy::AllowNonpositive)
+        .map_err(|e| oe("containment", e))?
+        .degree()
+        .max(n);
+    let flat = |m: Vec<Vec<f64>>| m.into_iter().flatten().collect::<Vec<f64>>();
+    let t_other = flat(coefficient_map(other, deg)?);
+    let t0 = flat(coefficient_map(bks(vec![0.0; n - 1]), deg)?);
+    // Columns vec(T(s_i e_i) − T(0)), orthonormalised by modified Gram–Schmidt, twice. The step
+    // s_i is the extent of the positivity box (as in `AffineResidual`): with s_i = 1 the
+    // difference would be ≈ 1/C(n, j) (1e-11 at n = 40) and lose its digits to cancellation.
+    let boxes = bks_operators::optimize::positivity_bounds(
+        bks_operators::optimize::ShapeFamily::Bks,
+        n,
+        bks_operators::optimize::LambdaRange::Positivity,
+    );
+    let mut q: Vec<Vec<f64>> = Vec::new();
+    for (i, bx) in boxes.iter().enumerate() {
+        let mut e = vec![0.0; n - 1];
+        e[i] = bx.lo.abs().max(bx.hi.abs()).max(1.0);
+        let mut c: Vec<f64> = flat(coefficient_map(bks(e), deg)?)
+            .iter()
+            .zip(&t0)
+            .map(|(x, y)| x - y)
+            .collect();
+        for _ in 0..2 {
+            for u in &q {
+                let p: f64 = c.iter().zip(u).map(|(x, y)| x * y).sum();
+                c.iter_mut().zip(u).for_each(|(x, y)| *x -= p * y);
+            }
+        }
+        let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            q.push(c.into_iter().map(|x| x / norm).collect());
+        }
+    }
+    let mut r: Vec<f64> = t_other.iter().zip(&t0).map(|(x, y)| x - y).collect();
+    for _ in 0..2 {
+        for u in &q {
+            let p: f64 = r.iter().zip(u).map(|(x, y)| x * y).sum();
+            r.iter_mut().zip(u).for_each(|(x, y)| *x -= p * y);
+        }
+    }
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    Ok(norm(&r) / norm(&t_other))
+}
+
 /// One C1 comparison set: shapes label, BKS's error, the competitors, the metric text.
 type C1Set<'a> = (
     &'a str,
@@ -306,11 +419,45 @@ fn c1(part: &mut Part) -> Result<()> {
         caption: "Table 1 procedure: the five operators (paper parameters) at n = 40 on the case-2 disturbance of joint 2".into(),
         svg: Figure::new("Table 1 procedure: approximation of the case-2 disturbance", vec![chart.size(900.0, 380.0)], 1).render(name)?,
     });
+    // Which competitors BKS's family contains (issue 20): BK only.
+    let mut contained = Vec::new();
+    let mut contained_json = serde_json::Map::new();
+    for n in [6usize, 40] {
+        for (name, spec) in [
+            (
+                "alpha-BK (alpha = 0.5)",
+                OperatorSpec::AlphaBk {
+                    n,
+                    shape_alpha: 0.5,
+                    stancu_a: 0.0,
+                    stancu_b: 0.0,
+                },
+            ),
+            (
+                "lambda-BK (lambda = -0.3)",
+                OperatorSpec::LambdaBk {
+                    n,
+                    shape_lambda: -0.3,
+                    stancu_a: 0.0,
+                    stancu_b: 0.0,
+                },
+            ),
+        ] {
+            let d = distance_to_bks_family(spec)?;
+            contained.push(format!("{name}, n = {n}: {d:.3e}"));
+            contained_json.insert(format!("{name}, n = {n}"), json!(d));
+        }
+    }
+    part.metrics.insert(
+        "c1_distance_to_bks_family".into(),
+        serde_json::Value::Object(contained_json),
+    );
     part.sections.push(Section {
         title: "Operators: Table 1 as a procedure (C1)".into(),
         paragraphs: vec![format!(
-            "Computed by bks_operators::table1 (functions: {}); every row re-scored on the held-out grid. Free shape parameters are in brackets in the header: BKS* has n - 1 against 1 for alpha-BK*/lambda-BK*, and contains BK as a corner of its box. Undecidable cells: {}. {}",
+            "Computed by bks_operators::table1 (functions: {}); every row re-scored on the held-out grid. Free shape parameters are in brackets in the header: BKS* has n - 1 against 1 for alpha-BK*/lambda-BK*, and contains BK as a corner of its box. BK is the only competitor BKS's family contains: the relative distance min over all lambda in R^(n-1) of |T_BKS(lambda) - T| (Frobenius norm of the coefficient maps G = T F on the same cells; 0 iff the operator is a BKS) is {}, so 'BKS* vs the best operator it contains' is BKS* vs BK. Undecidable cells: {}. {}",
             fnames.join(", "),
+            contained.join("; "),
             if undecidable.is_empty() { "none".to_string() } else { undecidable.join("; ") },
             t1::CAVEAT
         )],
@@ -621,6 +768,61 @@ mod tests {
             assert_ne!(c.verdict_kind, "not_measured", "{}", c.id);
             assert!(!c.comparisons.is_empty());
         }
+    }
+
+    fn alpha(n: usize, shape_alpha: f64) -> OperatorSpec {
+        OperatorSpec::AlphaBk {
+            n,
+            shape_alpha,
+            stancu_a: 0.0,
+            stancu_b: 0.0,
+        }
+    }
+
+    #[test]
+    fn bks_contains_bk_but_neither_alpha_bk_nor_lambda_bk() {
+        // Controls: BK (α = 1, λ = 0) is inside the family (the corner), so the measure reads
+        // rounding there — the test below would pass for a family that contained the others.
+        for n in [6, 7, 12, 40] {
+            let d_bk_a = distance_to_bks_family(alpha(n, 1.0)).unwrap();
+            let d_bk_l = distance_to_bks_family(lam(n, 0.0)).unwrap();
+            assert!(
+                d_bk_a < 1e-13 && d_bk_l < 1e-13,
+                "n = {n}: {d_bk_a:e} {d_bk_l:e}"
+            );
+            // …and so is the corner itself, checked independently of the least squares: at
+            // λ = bks_bk_corner the BKS map equals BK's entry by entry.
+            let corner = coefficient_map(
+                OperatorSpec::Bks {
+                    n,
+                    lambdas: bks_bk_corner(n),
+                    stancu_a: 0.0,
+                    stancu_b: 0.0,
+                },
+                n,
+            )
+            .unwrap();
+            let bk = coefficient_map(alpha(n, 1.0), n).unwrap();
+            for (r, s) in corner.iter().zip(&bk) {
+                for (x, y) in r.iter().zip(s) {
+                    assert!((x - y).abs() < 1e-12, "n = {n}");
+                }
+            }
+        }
+        // Not contained: every α ≠ 1 of [0, 1] and every λ ≠ 0 tried (the paper's 0.5 and
+        // −0.3 among them), at even and odd n. The distances are O(1 − α) and O(|λ|/n), far
+        // above the 1e-13 of the controls.
+        for n in [6, 7, 12, 40] {
+            for a in [0.0, 0.25, 0.5, 0.9] {
+                let d = distance_to_bks_family(alpha(n, a)).unwrap();
+                assert!(d > 1e-4, "alpha-BK n = {n}, alpha = {a}: {d:e}");
+            }
+            for l in [-1.0, -0.3, 0.5, 1.0] {
+                let d = distance_to_bks_family(lam(n, l)).unwrap();
+                assert!(d > 1e-5, "lambda-BK n = {n}, lambda = {l}: {d:e}");
+            }
+        }
+        assert!(distance_to_bks_family(OperatorSpec::bks_paper()).is_err());
     }
 
     fn lam(n: usize, shape_lambda: f64) -> OperatorSpec {

@@ -240,6 +240,61 @@ fn a_torn_last_line_is_detected_and_its_cell_redone() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+#[test]
+fn cells_of_another_build_are_neither_resumed_nor_merged() {
+    let d = tmp("build");
+    let p = plan(
+        &d,
+        "plan.toml",
+        SWEEP,
+        "\"noise.measurement_sigma\" = [1e-4]",
+    );
+    let reference = d.join("reference");
+    ok(&["sweep", s(&p), "--out", s(&reference)]);
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(reference.join("sweep.json")).unwrap()).unwrap();
+    let commit = m["source_commit"].as_str().unwrap();
+    assert!(
+        commit == "unknown"
+            || (commit.len() == 40 && commit.bytes().all(|b| b.is_ascii_hexdigit())),
+        "{commit}"
+    );
+    // The same directory as written by a build from another commit (and, separately, from a
+    // manifest that predates the field).
+    for (tag, edit) in [("other", Some("0".repeat(40))), ("old", None)] {
+        let out = d.join(tag);
+        std::fs::create_dir_all(&out).unwrap();
+        for f in ["cells.jsonl", "summary.json"] {
+            std::fs::copy(reference.join(f), out.join(f)).unwrap();
+        }
+        let mut m2 = m.clone();
+        match &edit {
+            Some(c) => m2["source_commit"] = serde_json::json!(c),
+            None => {
+                m2.as_object_mut().unwrap().remove("source_commit");
+            }
+        }
+        std::fs::write(out.join("sweep.json"), m2.to_string()).unwrap();
+        let before = files(&out);
+        let (code, stdout, err) = run_text(&["sweep", s(&p), "--out", s(&out), "--resume"]);
+        assert_eq!(code, 2, "{tag}: {err}");
+        assert!(stdout.is_empty());
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        let needle = match &edit {
+            Some(c) => format!("built from commit {c}"),
+            None => "(not recorded)".to_string(),
+        };
+        assert!(err.contains(&needle) && err.contains("refused"), "{err}");
+        assert_eq!(files(&out), before, "{tag}: --resume touched the directory");
+        refused(
+            &d,
+            &["sweep", "merge", s(&reference), s(&out)],
+            &["sweep.json", "built from commit"],
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// Exit 2 with one line containing every needle; `--out` is not created.
 fn refused(dir: &Path, args: &[&str], needles: &[&str]) {
     let out = dir.join("out-should-not-exist");

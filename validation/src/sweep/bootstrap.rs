@@ -69,8 +69,13 @@ pub fn paired_mean_ci(
     seed: u64,
 ) -> Result<Option<PairedDiff>> {
     // The resample mean sums in draw order (as it always has: summaries stay bit-identical).
-    paired_ci(d, level, resamples, seed, stats::mean, |b| {
-        Ok(b.iter().sum::<f64>() / b.len() as f64)
+    let n = d.len();
+    let mut buf = vec![0.0; n];
+    paired_ci(d, level, resamples, seed, stats::mean, |rng| {
+        for b in buf.iter_mut() {
+            *b = d[rng.index(n)];
+        }
+        buf.iter().sum::<f64>() / n as f64
     })
 }
 
@@ -86,18 +91,73 @@ pub fn paired_median_ci(
     resamples: usize,
     seed: u64,
 ) -> Result<Option<PairedDiff>> {
-    paired_ci(d, level, resamples, seed, stats::median, stats::median)
+    paired_ci(
+        d,
+        level,
+        resamples,
+        seed,
+        stats::median,
+        median_resampler(d),
+    )
 }
 
-/// The shared percentile bootstrap: `point(d)` as the value, `stat` of each of the `resamples`
-/// resamples (drawn with the seeded SplitMix64 stream) for the interval.
+/// One resample's median per call, from ranks: O(n) per resample instead of a sort. With d
+/// sorted once (total order), a resample is a multiset of ranks; its k-th order statistic is the
+/// value of the first rank whose cumulative count exceeds k. The type-7 formula is then applied
+/// to the same two order statistics `stats::median` of the sorted resample would use, so every
+/// value is bit-identical to sorting (tested against it, resample by resample).
+fn median_resampler(d: &[f64]) -> impl FnMut(&mut SplitMix64) -> f64 + '_ {
+    let n = d.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&i, &j| d[i].total_cmp(&d[j]));
+    let sorted: Vec<f64> = order.iter().map(|&i| d[i]).collect();
+    let mut rank = vec![0usize; n];
+    for (r, &i) in order.iter().enumerate() {
+        rank[i] = r;
+    }
+    let h = n.saturating_sub(1) as f64 * 0.5;
+    let lo = h.floor() as usize;
+    let hi = (lo + 1).min(n.saturating_sub(1));
+    let frac = h - lo as f64;
+    let mut count = vec![0usize; n];
+    move |rng| {
+        count.fill(0);
+        for _ in 0..n {
+            count[rank[rng.index(n)]] += 1;
+        }
+        let (mut cum, mut x_lo) = (0usize, f64::NAN);
+        for (r, &c) in count.iter().enumerate() {
+            if c == 0 {
+                continue;
+            }
+            if cum <= lo && lo < cum + c {
+                x_lo = sorted[r];
+            }
+            if cum <= hi && hi < cum + c {
+                return x_lo + frac * (sorted[r] - x_lo);
+            }
+            cum += c;
+        }
+        unreachable_median()
+    }
+}
+
+/// The rank walk of [`median_resampler`] always reaches the `hi`-th order statistic (the counts sum to n > hi).
+#[cold]
+fn unreachable_median() -> f64 {
+    f64::NAN
+}
+
+/// The shared percentile bootstrap: `point(d)` as the value (it also rejects non-finite
+/// differences), `resample(rng)` — the statistic of one resample drawn from the seeded
+/// SplitMix64 stream — `resamples` times for the interval.
 fn paired_ci(
     d: &[f64],
     level: f64,
     resamples: usize,
     seed: u64,
     point: fn(&[f64]) -> Result<f64>,
-    stat: impl Fn(&[f64]) -> Result<f64>,
+    mut resample: impl FnMut(&mut SplitMix64) -> f64,
 ) -> Result<Option<PairedDiff>> {
     if !(level > 0.0 && level < 1.0) {
         return Err(ValidationError::BadParameter {
@@ -127,13 +187,9 @@ fn paired_ci(
         }));
     }
     let mut rng = SplitMix64::new(seed);
-    let mut buf = vec![0.0; n];
     let mut stats_of = Vec::with_capacity(resamples);
     for _ in 0..resamples {
-        for b in buf.iter_mut() {
-            *b = d[rng.index(n)];
-        }
-        stats_of.push(stat(&buf)?);
+        stats_of.push(resample(&mut rng));
     }
     let alpha = 1.0 - level;
     Ok(Some(PairedDiff {
@@ -177,6 +233,43 @@ mod tests {
         let b = paired_mean_ci(&d, 0.95, 500, 9).unwrap().unwrap();
         assert_eq!(a, b);
         assert!(a.ci_lo.unwrap() < a.mean_diff && a.mean_diff < a.ci_hi.unwrap());
+    }
+
+    #[test]
+    fn rank_median_resamples_are_bit_identical_to_sorting() {
+        // The reference is the plain algorithm: draw the resample, sort it, type-7 median
+        // (`stats::median`), with the same stream; odd and even n, ties, ±0 and negatives.
+        let cases: Vec<Vec<f64>> = vec![
+            vec![3.0, -1.0, 2.5],
+            vec![0.0, -0.0, 1.0, 1.0],
+            (0..20).map(|i| ((i * 7 % 5) as f64 - 2.0) * 0.1).collect(),
+            (0..31).map(|i| (i as f64 * 1.3).sin() * 1e-3).collect(),
+        ];
+        for (c, d) in cases.iter().enumerate() {
+            let (n, seed, b) = (d.len(), 77 + c as u64, 500);
+            let mut rng = SplitMix64::new(seed);
+            let (mut rng2, mut fast) = (SplitMix64::new(seed), median_resampler(d));
+            let mut buf = vec![0.0; n];
+            let mut reference = Vec::with_capacity(b);
+            for k in 0..b {
+                for x in buf.iter_mut() {
+                    *x = d[rng.index(n)];
+                }
+                let m = stats::median(&buf).unwrap();
+                assert_eq!(
+                    fast(&mut rng2).to_bits(),
+                    m.to_bits(),
+                    "case {c}, resample {k}"
+                );
+                reference.push(m);
+            }
+            let lo = stats::quantile(&reference, 0.025).unwrap();
+            let hi = stats::quantile(&reference, 0.975).unwrap();
+            let r = paired_median_ci(d, 0.95, b, seed).unwrap().unwrap();
+            assert_eq!(r.mean_diff.to_bits(), stats::median(d).unwrap().to_bits());
+            assert_eq!(r.ci_lo.unwrap().to_bits(), lo.to_bits(), "case {c}");
+            assert_eq!(r.ci_hi.unwrap().to_bits(), hi.to_bits(), "case {c}");
+        }
     }
 
     #[test]

@@ -57,6 +57,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeReport> {
     for dir in dirs {
         let mpath = dir.join(MANIFEST).display().to_string();
         let m = read_manifest(dir)?;
+        if let Some(why) = super::run::other_build(&m) {
+            return Err(sweep_err(mpath, why));
+        }
         if m["plan_hash"].as_str() != Some(hash.as_str()) {
             return Err(sweep_err(
                 mpath,

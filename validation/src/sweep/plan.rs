@@ -175,7 +175,9 @@ pub struct Plan {
     /// The disturbance window [t0, t1] (s) of each combination (for the window metrics).
     pub windows: Vec<[f64; 2]>,
     /// The plan hash (hex): FNV-1a 64 of the canonical JSON of the spec, the base scenario
-    /// tree and the bks version. Shards with different hashes are never merged.
+    /// tree, the bks version and the source commit bks was built from (`BKS_SOURCE_COMMIT`,
+    /// `build.rs`). Shards with different hashes are never merged, and `--resume` refuses a
+    /// directory written under another hash — so cells from another build are never mixed in.
     pub hash: String,
 }
 
@@ -647,6 +649,7 @@ impl Plan {
 
         let hash_input = serde_json::json!({
             "bks_version": env!("CARGO_PKG_VERSION"),
+            "source_commit": env!("BKS_SOURCE_COMMIT"),
             "spec": spec,
             "base": serde_json::to_value(&base).map_err(|er| e("sweep.base", er.to_string()))?,
         });

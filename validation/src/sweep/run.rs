@@ -53,10 +53,25 @@ pub fn manifest(plan_hash: &str, spec: &super::plan::PlanSpec, shard: Option<Sha
     json!({
         "plan_hash": plan_hash,
         "bks_version": env!("CARGO_PKG_VERSION"),
+        "source_commit": env!("BKS_SOURCE_COMMIT"),
         "plan": spec,
         "shard": shard.map(|s| s.to_string()),
         "cells_total": spec.cell_count(),
         "cells_in_shard": shard.unwrap_or(Shard::ALL).cells(spec).len(),
+    })
+}
+
+/// Why a manifest's cells cannot be mixed with this build's, if they were recorded by another
+/// build of bks (another version or source commit; `None` for this build).
+pub fn other_build(m: &Json) -> Option<String> {
+    let (v, c) = (env!("CARGO_PKG_VERSION"), env!("BKS_SOURCE_COMMIT"));
+    let (mv, mc) = (m["bks_version"].as_str(), m["source_commit"].as_str());
+    (mv != Some(v) || mc != Some(c)).then(|| {
+        format!(
+            "was written by bks {} built from commit {}, this is bks {v} from commit {c}; a sweep's cells come from one build, so it is refused (rerun it into a new directory)",
+            mv.unwrap_or("?"),
+            mc.unwrap_or("(not recorded)")
+        )
     })
 }
 
@@ -89,6 +104,9 @@ pub fn check_out_dir(out: &Path, plan: &Plan, shard: Option<Shard>, resume: bool
             ));
         }
         let m = read_manifest(out)?;
+        if let Some(why) = other_build(&m) {
+            return Err(sweep_err(what(), why));
+        }
         if m["plan_hash"].as_str() != Some(plan.hash.as_str()) {
             return Err(sweep_err(
                 what(),

@@ -1,5 +1,5 @@
 //! `bks validate --out` never destroys anything, and the suite is deterministic (issue 17):
-//! * two `--quick` runs give the same `summary.json` apart from the documented `timings`
+//! * two `--quick` runs give a byte-identical `summary.json` apart from the documented `timings`
 //!   section (C8 included: its verdict is decided on a cost model, not on wall-clock time); the
 //!   second run replaces the first report in one step and leaves no staging directory;
 //! * stale staging directories of dead processes are removed;
@@ -30,6 +30,23 @@ fn summary_without_timings(dir: &Path) -> serde_json::Value {
         "summary.json has a timings section"
     );
     v
+}
+
+/// The bytes of `summary.json` with the `timings` object cut out (it holds only numbers, so
+/// its first `}` closes it): what must be byte-identical between two runs (issue 15).
+fn bytes_without_timings(dir: &Path) -> Vec<u8> {
+    let b = std::fs::read(dir.join("summary.json")).unwrap();
+    let key = b"\"timings\": {";
+    let start = b
+        .windows(key.len())
+        .position(|w| w == key)
+        .expect("summary.json has a timings section");
+    let end = start + b[start..].iter().position(|&c| c == b'}').unwrap() + 1;
+    assert!(
+        !b[start + key.len()..end].contains(&b'{'),
+        "timings holds only numbers"
+    );
+    [&b[..start], &b[end..]].concat()
 }
 
 /// First differing path between two JSON values (for a readable failure).
@@ -78,17 +95,22 @@ fn two_quick_runs_agree_apart_from_timings_and_replace_atomically() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        summary_without_timings(&out)
+        (summary_without_timings(&out), bytes_without_timings(&out))
     };
-    let first = run();
+    let (first, first_bytes) = run();
     assert!(!stale.exists() && !legacy.exists(), "stale staging removed");
     let t: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     assert!(t["timings"]["c8.raw.whole_step_s"].as_f64().unwrap() > 0.0);
-    let second = run();
+    let (second, second_bytes) = run();
     if let Some(d) = first_diff(&first, &second, "") {
         panic!("summary.json differs between two --quick runs outside `timings`: {d}");
     }
+    // Not only the same values: the same bytes (key order, number formatting) outside timings.
+    assert!(
+        first_bytes == second_bytes,
+        "summary.json bytes differ outside `timings`"
+    );
     // The validation-v2 fields are part of what must agree (not in `timings`).
     for key in [
         "c2_comparisons",

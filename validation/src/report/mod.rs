@@ -256,7 +256,7 @@ pub fn headline_text(c: &ClaimResult) -> String {
     match headline(c) {
         None => "— (no paired comparison; see the claim's section)".into(),
         Some((r, k)) => format!(
-            "{}: {:+.1} % [{:+.1}, {:+.1}], n = {} — {} (negative = candidate better)",
+            "{}: {:+.1} % [{:+.1}, {:+.1}], n = {} — {} ({}; negative = candidate better)",
             r.label,
             r.median,
             r.lo.unwrap_or(f64::NAN),
@@ -266,6 +266,13 @@ pub fn headline_text(c: &ClaimResult) -> String {
                 crate::verdict::Outcome::Better => "candidate better",
                 crate::verdict::Outcome::Worse => "candidate worse",
                 crate::verdict::Outcome::NoClearDifference => "no clear difference",
+            },
+            // The interval of a median paired difference can pass −100 % of the baseline's
+            // median (pairs whose baseline exceeds that median): say what the % is of.
+            if k.interval.is_some() {
+                "median paired difference and its interval, in % of the baseline's median"
+            } else {
+                "paired relative difference (c − b)/max(|b|, |c|), median and the rule's quantiles"
             }
         ),
     }
@@ -622,7 +629,7 @@ mod tests {
         assert_eq!((row.median, row.n), (-50.0, 4));
         assert_eq!(
             headline_text(&c),
-            "case = 2 | window error: -50.0 % [-50.0, -50.0], n = 4 — candidate better (negative = candidate better)"
+            "case = 2 | window error: -50.0 % [-50.0, -50.0], n = 4 — candidate better (paired relative difference (c − b)/max(|b|, |c|), median and the rule's quantiles; negative = candidate better)"
         );
         let none = ClaimResult::not_measured("C4", claim_text("C4"), "x");
         assert!(headline(&none).is_none());

@@ -46,6 +46,16 @@ def main(path):
     for x in m["c3_comparisons"]:
         metric = x["metric"].split(" [")[0].replace("start-up ", "")
         print(f"{metric:>16} {x['reading']:>13} {x['loop']:>6} noise {x['noise']:>3}: {x['candidate_median']:.4g} vs {x['baseline_median']:.4g} ({x['outcome']})")
+    for cid in ("C4", "C5"):
+        print(f"\n## {cid} comparisons: chain vs baseline, medians")
+        for c in d["claims"]:
+            if c["id"] != cid:
+                continue
+            for k in c["comparisons"]:
+                f = dict(k["factors"])
+                r = k.get("interval") or k["result"]
+                print(f"{f.get('regime', ''):>26} {f.get('baseline', ''):>8} {f.get('quantity', ''):>12} {f.get('interval', ''):>9}: {r['candidate_median']:.3g} vs {r['baseline_median']:.3g} ({r['outcome']})")
+            print(c["evidence"] if isinstance(c["evidence"], str) else json.dumps(c["evidence"]))
     print("\n## C1 rows (max abs error on the held-out grid; [free shape parameters])")
     for r in m["c1_table1"]:
         print(f"{r['function']:>14} n = {r['n']:>2} {r['variant']:>8} {r['label']:>12} [{r['free_shape_parameters']}]: {r['max_abs_error_held_out']:.4g} (endpoint {r['endpoint_error']:.4g}; paper {r.get('paper')})")

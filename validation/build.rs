@@ -1,7 +1,8 @@
 //! Build script: records the source commit (`git rev-parse HEAD`) as `BKS_SOURCE_COMMIT`, so a
 //! sweep's plan hash names the code that ran it (issue 14: `--resume` and `bks sweep merge`
-//! refuse cells recorded by a different build of bks). Outside a git checkout (a source
-//! archive, a vendored copy) the value is "unknown". Uncommitted edits are not detected: the
+//! refuse cells recorded by a different build of bks). "unknown" outside a git checkout of this
+//! project: no git, a source archive, or a copy unpacked inside some other repository (the
+//! commit is used only if git tracks this very file). Uncommitted edits are not detected: the
 //! commit identifies a checkout, not a dirty tree.
 use std::path::PathBuf;
 use std::process::Command;
@@ -17,13 +18,24 @@ fn git(args: &[&str]) -> Option<String> {
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    let ours = git(&["ls-files", "--error-unmatch", "build.rs"]).is_some();
     let commit = git(&["rev-parse", "HEAD"])
-        .filter(|c| c.len() == 40 && c.bytes().all(|b| b.is_ascii_hexdigit()))
+        .filter(|c| ours && c.len() == 40 && c.bytes().all(|b| b.is_ascii_hexdigit()))
         .unwrap_or_else(|| "unknown".to_string());
     println!("cargo:rustc-env=BKS_SOURCE_COMMIT={commit}");
-    // Re-run when HEAD moves: HEAD itself (checkout), the branch it points at (commit) and the
-    // packed refs. Only existing files are named (cargo re-runs on every build for a missing one).
-    let mut watch = vec!["HEAD".to_string(), "packed-refs".to_string()];
+    if !ours {
+        return;
+    }
+    // Re-run when HEAD moves: HEAD (checkout), its reflog (every commit, reset, checkout), the
+    // branch's ref, the directory of loose branch refs (a commit after `git pack-refs` creates
+    // the ref file anew) and the packed refs. Only existing paths are named (cargo re-runs on
+    // every build for a missing one).
+    let mut watch = vec![
+        "HEAD".to_string(),
+        "logs/HEAD".to_string(),
+        "packed-refs".to_string(),
+        "refs/heads".to_string(),
+    ];
     if let Some(r) = git(&["symbolic-ref", "-q", "HEAD"]) {
         watch.push(r);
     }

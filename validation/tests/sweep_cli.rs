@@ -241,6 +241,29 @@ fn a_torn_last_line_is_detected_and_its_cell_redone() {
 }
 
 #[test]
+fn the_outputs_do_not_depend_on_the_thread_count() {
+    // Two factor combinations × 2 controllers: the summary's parallel bootstrap has work for
+    // several threads. 1, 2 and 3 rayon threads give the same files byte for byte.
+    let d = tmp("threads");
+    let p = plan(&d, "plan.toml", SWEEP, TWO_FACTORS);
+    let mut outs = Vec::new();
+    for threads in ["1", "2", "3"] {
+        let out = d.join(format!("t{threads}"));
+        let o = Command::new(env!("CARGO_BIN_EXE_bks"))
+            .args(["sweep", s(&p), "--out", s(&out)])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outs.push(files(&out));
+    }
+    assert!(outs[0].contains_key("summary.json"));
+    assert_eq!(outs[0], outs[1], "1 vs 2 threads");
+    assert_eq!(outs[0], outs[2], "1 vs 3 threads");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
 fn cells_of_another_build_are_neither_resumed_nor_merged() {
     let d = tmp("build");
     let p = plan(

@@ -135,8 +135,10 @@ fn coefficient_map(spec: OperatorSpec, degree: usize) -> Result<Vec<Vec<f64>>> {
 /// the same cells are equal iff their maps are (F ↦ cell means is onto ℝ^{n+1} and the Bernstein
 /// polynomials are a basis), and T_BKS is affine in λ, so this is an exact least-squares problem:
 /// 0 up to rounding ⇔ contained. BK (α-BK at α = 1, λ-BK at λ = 0) gives 0 (the corner
-/// [`bks_bk_corner`]); α-BK with α ≠ 1 (its G_j mixes F_{j+1} where BKS's lower half cannot)
-/// and λ-BK with λ ≠ 0 (degree n + 1) do not.
+/// [`bks_bk_corner`]); for n ≥ 3, α-BK with α ≠ 1 (its G_j mixes F_{j+1} where BKS's lower
+/// half cannot) and λ-BK with λ ≠ 0 (degree n + 1) do not. At n = 2 α-BK **is** a BKS
+/// (G₁ = αF₁ + (1−α)(F₀+F₂)/2 is BKS's middle row with λ₀ = α), which the test uses as a
+/// control away from the BK corner.
 ///
 /// # Errors
 /// `other` is not an α-BK or λ-BK spec, or an operator cannot be built.
@@ -809,10 +811,15 @@ mod tests {
                 }
             }
         }
+        // A containment that is not the BK corner: at n = 2, α-BK = BKS with λ₀ = α.
+        for a in [0.0, 0.3, 0.5] {
+            let d = distance_to_bks_family(alpha(2, a)).unwrap();
+            assert!(d < 1e-13, "alpha-BK n = 2, alpha = {a}: {d:e}");
+        }
         // Not contained: every α ≠ 1 of [0, 1] and every λ ≠ 0 tried (the paper's 0.5 and
         // −0.3 among them), at even and odd n. The distances are O(1 − α) and O(|λ|/n), far
         // above the 1e-13 of the controls.
-        for n in [6, 7, 12, 40] {
+        for n in [3, 6, 7, 12, 40] {
             for a in [0.0, 0.25, 0.5, 0.9] {
                 let d = distance_to_bks_family(alpha(n, a)).unwrap();
                 assert!(d > 1e-4, "alpha-BK n = {n}, alpha = {a}: {d:e}");

@@ -177,7 +177,8 @@ pub struct Plan {
     /// The plan hash (hex): FNV-1a 64 of the canonical JSON of the spec, the base scenario
     /// tree, the bks version and the source commit bks was built from (`BKS_SOURCE_COMMIT`,
     /// `build.rs`). Shards with different hashes are never merged, and `--resume` refuses a
-    /// directory written under another hash — so cells from another build are never mixed in.
+    /// directory written under another hash — so cells from another committed build are never
+    /// mixed in (uncommitted edits are not seen).
     pub hash: String,
 }
 

@@ -272,7 +272,7 @@ pub fn headline_text(c: &ClaimResult) -> String {
             if k.interval.is_some() {
                 "median paired difference and its interval, in % of the baseline's median"
             } else {
-                "paired relative difference (c − b)/max(|b|, |c|), median and the rule's quantiles"
+                "relative effect as its metric defines it, for paired samples (c − b)/max(|b|, |c|); median and the rule's quantiles"
             }
         ),
     }
@@ -629,7 +629,7 @@ mod tests {
         assert_eq!((row.median, row.n), (-50.0, 4));
         assert_eq!(
             headline_text(&c),
-            "case = 2 | window error: -50.0 % [-50.0, -50.0], n = 4 — candidate better (paired relative difference (c − b)/max(|b|, |c|), median and the rule's quantiles; negative = candidate better)"
+            "case = 2 | window error: -50.0 % [-50.0, -50.0], n = 4 — candidate better (relative effect as its metric defines it, for paired samples (c − b)/max(|b|, |c|); median and the rule's quantiles; negative = candidate better)"
         );
         let none = ClaimResult::not_measured("C4", claim_text("C4"), "x");
         assert!(headline(&none).is_none());

@@ -603,6 +603,16 @@ pub fn fit_rate_ci(ns: &[usize], es: &[f64]) -> Result<(f64, f64, f64)> {
     Ok((-slope, -slope - half, -slope + half))
 }
 
+/// (p − [`C7_PAPER_RATE`]) / [`C7_PAPER_RATE`]: a fitted exponent as a relative shortfall from
+/// the rate (16) states; 0 when there is no fit (D_k at rounding level, the claim's side).
+fn shortfall(p: f64) -> f64 {
+    if p.is_finite() {
+        (p - C7_PAPER_RATE) / C7_PAPER_RATE
+    } else {
+        0.0
+    }
+}
+
 /// The decision of C7 for one (family, k) from the rate fit (module docs):
 /// k = 1: (16) says D_1 ≡ 0, so better iff every sup is at rounding level (`zero_tol`), worse
 /// otherwise; k ≥ 2: better iff the fit's interval reaches [`C7_PAPER_RATE`] (hi ≥ 2) and is
@@ -678,15 +688,17 @@ fn c7(quick: bool, part: &mut Part) -> Result<()> {
             let bound = k as f64 / (ns[last] + 1) as f64;
             comps.push(Comparison {
                 factors: vec![("family".into(), fam.into()), ("k".into(), k.to_string())],
-                metric: format!("rate (16): fitted exponent p of sup |D_k| over n in {C7_TAIL:?} (median_improvement = p, improvement_low/high = its 95 % interval; candidate = sup |D_k| at n = {}, baseline = k/(n+1))", ns[last]),
+                metric: format!("rate (16): shortfall (p - {C7_PAPER_RATE})/{C7_PAPER_RATE} of the fitted exponent p of sup |D_k| over n in {C7_TAIL:?} from the rate (16) states, with its 95 % interval (k = 1: (16) says D_1 = 0, shown against {C7_PAPER_RATE} as well; p itself is in the C7 table; candidate = sup |D_k| at n = {}, baseline = k/(n+1))", ns[last]),
                 result: crate::verdict::PairedComparison {
                     outcome,
                     n: C7_TAIL.len(),
                     candidate_median: sups[last],
                     baseline_median: bound,
-                    median_improvement: if p.is_finite() { p } else { 0.0 },
-                    improvement_low: if lo.is_finite() { lo } else { 0.0 },
-                    improvement_high: if hi.is_finite() { hi } else { 0.0 },
+                    // On the relative scale of every other comparison (positive: the claim's
+                    // side), so forest plots and headlines read right: p = 2 is 0, p = 1 is −50 %.
+                    median_improvement: shortfall(p),
+                    improvement_low: shortfall(lo),
+                    improvement_high: shortfall(hi),
                     candidate_ahead: usize::from(sups[last] < bound),
                 },
                 interval: None,

@@ -100,8 +100,8 @@ pub fn bks_bk_corner(n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// The coefficient map T of `spec` (G = T F, SPEC §2.2 item 6 and the α-/λ-BK forms) as a dense
-/// row-major matrix, degree-elevated to `degree` (c'_j = j/(d+1)·c_{j−1} + (1 − j/(d+1))·c_j).
+/// The coefficient map T of `spec` (G = T F, SPEC §2.2 item 6 and the α-/λ-BK forms) as dense
+/// rows, degree-elevated to at least `degree` (c'_j = j/(d+1)·c_{j−1} + (1 − j/(d+1))·c_j).
 fn coefficient_map(spec: OperatorSpec, degree: usize) -> Result<Vec<Vec<f64>>> {
     let op = Operator::with_policy(spec, bks_operators::ShapePolicy::AllowNonpositive)
         .map_err(|e| oe("containment", e))?;
@@ -169,14 +169,22 @@ pub fn distance_to_bks_family(other: OperatorSpec) -> Result<f64> {
         stancu_a: a,
         stancu_b: b,
     };
-    let deg = Operator::with_policy(other.clone(), bks_operators::ShapePolicy::AllowNonpositive)
-        .map_err(|e| oe("containment", e))?
-        .degree()
-        .max(n);
     let flat = |m: Vec<Vec<f64>>| m.into_iter().flatten().collect::<Vec<f64>>();
-    let t_other = flat(coefficient_map(other, deg)?);
+    let other_map = coefficient_map(other, n)?;
+    let deg = other_map.len() - 1; // n, or n + 1 for λ-BK
+    let t_other = flat(other_map);
     let t0 = flat(coefficient_map(bks(vec![0.0; n - 1]), deg)?);
-    // Columns vec(T(s_i e_i) − T(0)), orthonormalised by modified Gram–Schmidt, twice. The step
+    // v minus its projection on the orthonormal q (modified Gram–Schmidt, twice).
+    let project_out = |v: &mut [f64], q: &[Vec<f64>]| {
+        for _ in 0..2 {
+            for u in q {
+                let p: f64 = v.iter().zip(u).map(|(x, y)| x * y).sum();
+                v.iter_mut().zip(u).for_each(|(x, y)| *x -= p * y);
+            }
+        }
+    };
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // Columns vec(T(s_i e_i) − T(0)), orthonormalised. The step
     // s_i is the extent of the positivity box (as in `AffineResidual`): with s_i = 1 the
     // difference would be ≈ 1/C(n, j) (1e-11 at n = 40) and lose its digits to cancellation.
     let boxes = bks_operators::optimize::positivity_bounds(
@@ -193,25 +201,14 @@ pub fn distance_to_bks_family(other: OperatorSpec) -> Result<f64> {
             .zip(&t0)
             .map(|(x, y)| x - y)
             .collect();
-        for _ in 0..2 {
-            for u in &q {
-                let p: f64 = c.iter().zip(u).map(|(x, y)| x * y).sum();
-                c.iter_mut().zip(u).for_each(|(x, y)| *x -= p * y);
-            }
-        }
-        let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if norm > 0.0 {
-            q.push(c.into_iter().map(|x| x / norm).collect());
+        project_out(&mut c, &q);
+        let len = norm(&c);
+        if len > 0.0 {
+            q.push(c.into_iter().map(|x| x / len).collect());
         }
     }
     let mut r: Vec<f64> = t_other.iter().zip(&t0).map(|(x, y)| x - y).collect();
-    for _ in 0..2 {
-        for u in &q {
-            let p: f64 = r.iter().zip(u).map(|(x, y)| x * y).sum();
-            r.iter_mut().zip(u).for_each(|(x, y)| *x -= p * y);
-        }
-    }
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    project_out(&mut r, &q);
     Ok(norm(&r) / norm(&t_other))
 }
 

@@ -138,14 +138,8 @@ fn median_resampler(d: &[f64]) -> impl FnMut(&mut SplitMix64) -> f64 + '_ {
             }
             cum += c;
         }
-        unreachable_median()
+        f64::NAN // not reached: the counts sum to n > hi
     }
-}
-
-/// The rank walk of [`median_resampler`] always reaches the `hi`-th order statistic (the counts sum to n > hi).
-#[cold]
-fn unreachable_median() -> f64 {
-    f64::NAN
 }
 
 /// The shared percentile bootstrap: `point(d)` as the value (it also rejects non-finite

@@ -189,10 +189,79 @@ fn stat_json(values: &[Option<f64>], base: Option<&[Option<f64>]>, key: &str) ->
     Ok(o)
 }
 
+/// The summary groups of one factor combination, one per controller (module docs); `b` is the
+/// baseline's index, `dof` the joints recorded. values[ctrl][metric][joint][seed].
+fn combination_groups(
+    spec: &PlanSpec,
+    cells: &BTreeMap<usize, CellLine>,
+    combo: usize,
+    b: usize,
+    dof: usize,
+) -> Result<Vec<Json>> {
+    let (ns, nc) = (spec.seeds.len(), spec.controllers.len());
+    let metric_names = spec.metrics();
+    let mut groups = Vec::with_capacity(nc);
+    let cell_of = |c: usize, s: usize| cells.get(&((combo * nc + c) * ns + s)).map(|l| &l.value);
+    let table = |c: usize| -> Vec<Vec<Vec<Option<f64>>>> {
+        metric_names
+            .iter()
+            .map(|m| {
+                (0..dof)
+                    .map(|j| {
+                        (0..ns)
+                            .map(|s| cell_of(c, s).and_then(|v| v["metrics"][*m][j].as_f64()))
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let decisive = |c: usize| -> Vec<Option<f64>> {
+        (0..ns)
+            .map(|s| cell_of(c, s).and_then(|v| decisive_value(spec, v)))
+            .collect()
+    };
+    let base_t = table(b);
+    let base_d = decisive(b);
+    for c in 0..nc {
+        let n_rec = (0..ns).filter(|&s| cell_of(c, s).is_some()).count();
+        let n_fail = (0..ns)
+            .filter(|&s| cell_of(c, s).is_some_and(|v| !v["error"].is_null()))
+            .count();
+        let name = &spec.controllers[c];
+        let t = table(c);
+        let mut metrics = serde_json::Map::new();
+        for (mi, m) in metric_names.iter().enumerate() {
+            let per_joint: Vec<Json> = (0..dof)
+                .map(|j| {
+                    stat_json(
+                        &t[mi][j],
+                        (c != b).then_some(base_t[mi][j].as_slice()),
+                        &format!("{combo}/{name}/{m}/{j}"),
+                    )
+                })
+                .collect::<Result<_>>()?;
+            metrics.insert((*m).to_string(), Json::Array(per_joint));
+        }
+        groups.push(json!({
+            "combination": combo,
+            "factors": spec.combo_json(combo),
+            "controller": name,
+            "cells": n_rec,
+            "failed": n_fail,
+            "decisive": stat_json(
+                &decisive(c),
+                (c != b).then_some(base_d.as_slice()),
+                &format!("{combo}/{name}/decisive"),
+            )?,
+            "metrics": Json::Object(metrics),
+        }));
+    }
+    Ok(groups)
+}
+
 /// The summary object (module docs). `cells` may be a subset of the plan (a shard).
 pub fn summary(spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -> Result<Json> {
-    let ns = spec.seeds.len();
-    let nc = spec.controllers.len();
     let b = spec
         .controllers
         .iter()
@@ -203,89 +272,19 @@ pub fn summary(spec: &PlanSpec, hash: &str, cells: &BTreeMap<usize, CellLine>) -
         .filter_map(|c| c.value["metrics"]["rms_error"].as_array().map(Vec::len))
         .max()
         .unwrap_or(0);
-    let metric_names = spec.metrics();
-    // values[ctrl][metric][joint][seed]. The combinations are summarised in parallel (rayon;
-    // each statistic's resampling stream is keyed by its name, and the groups are collected in
-    // combination order, so the summary does not depend on the threads).
+    // The combinations are summarised in parallel (rayon; each statistic's resampling stream is
+    // keyed by its name, and the groups are collected in combination order, so the summary does
+    // not depend on the threads).
     use rayon::prelude::*;
-    let per_combo = (0..spec.combinations())
+    let groups: Vec<Json> = (0..spec.combinations())
         .into_par_iter()
-        .map(|combo| -> Result<(Vec<Json>, usize, usize)> {
-            let mut groups = Vec::new();
-            let (mut recorded, mut failed) = (0usize, 0usize);
-            {
-                let cell_of =
-                    |c: usize, s: usize| cells.get(&((combo * nc + c) * ns + s)).map(|l| &l.value);
-                let table = |c: usize| -> Vec<Vec<Vec<Option<f64>>>> {
-                    metric_names
-                        .iter()
-                        .map(|m| {
-                            (0..dof)
-                                .map(|j| {
-                                    (0..ns)
-                                        .map(|s| {
-                                            cell_of(c, s).and_then(|v| v["metrics"][*m][j].as_f64())
-                                        })
-                                        .collect()
-                                })
-                                .collect()
-                        })
-                        .collect()
-                };
-                let decisive = |c: usize| -> Vec<Option<f64>> {
-                    (0..ns)
-                        .map(|s| cell_of(c, s).and_then(|v| decisive_value(spec, v)))
-                        .collect()
-                };
-                let base_t = table(b);
-                let base_d = decisive(b);
-                for c in 0..nc {
-                    let n_rec = (0..ns).filter(|&s| cell_of(c, s).is_some()).count();
-                    let n_fail = (0..ns)
-                        .filter(|&s| cell_of(c, s).is_some_and(|v| !v["error"].is_null()))
-                        .count();
-                    recorded += n_rec;
-                    failed += n_fail;
-                    let name = &spec.controllers[c];
-                    let t = table(c);
-                    let mut metrics = serde_json::Map::new();
-                    for (mi, m) in metric_names.iter().enumerate() {
-                        let per_joint: Vec<Json> = (0..dof)
-                            .map(|j| {
-                                stat_json(
-                                    &t[mi][j],
-                                    (c != b).then_some(base_t[mi][j].as_slice()),
-                                    &format!("{combo}/{name}/{m}/{j}"),
-                                )
-                            })
-                            .collect::<Result<_>>()?;
-                        metrics.insert((*m).to_string(), Json::Array(per_joint));
-                    }
-                    groups.push(json!({
-                        "combination": combo,
-                        "factors": spec.combo_json(combo),
-                        "controller": name,
-                        "cells": n_rec,
-                        "failed": n_fail,
-                        "decisive": stat_json(
-                            &decisive(c),
-                            (c != b).then_some(base_d.as_slice()),
-                            &format!("{combo}/{name}/decisive"),
-                        )?,
-                        "metrics": Json::Object(metrics),
-                    }));
-                }
-            }
-            Ok((groups, recorded, failed))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let mut groups = Vec::new();
-    let (mut recorded, mut failed) = (0usize, 0usize);
-    for (g, r, f) in per_combo {
-        groups.extend(g);
-        recorded += r;
-        failed += f;
-    }
+        .map(|combo| combination_groups(spec, cells, combo, b, dof))
+        .collect::<Result<Vec<_>>>()?
+        .into_iter()
+        .flatten()
+        .collect();
+    let total = |key: &str| -> u64 { groups.iter().filter_map(|g| g[key].as_u64()).sum() };
+    let (recorded, failed) = (total("cells"), total("failed"));
     Ok(json!({
         "plan_hash": hash,
         "cells_planned": spec.cell_count(),

@@ -77,4 +77,12 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "summary.json")
+    path = sys.argv[1] if len(sys.argv) > 1 else "summary.json"
+    try:
+        main(path)
+    except BrokenPipeError:  # e.g. `| head`: stop quietly
+        sys.stderr.close()
+        sys.exit(0)
+    except (OSError, ValueError, KeyError, TypeError, IndexError, AttributeError) as e:
+        print(f"facts.py: {path}: not a readable bks validate summary.json ({type(e).__name__}: {e})", file=sys.stderr)
+        sys.exit(2)

@@ -109,5 +109,15 @@ fn zero_allocations_per_step_and_per_kernel_call() {
         });
         println!("{integrator:?}: {n} allocations in 600 steps");
         assert_eq!(n, 0);
+        // a fork (clone mid-run, as the suite's paired runs do) keeps the reserved capacity:
+        // its steps do not allocate either
+        let mut fork = sim.clone();
+        let n = count(|| {
+            for _ in 0..600 {
+                fork.step(&mut pd).unwrap();
+            }
+        });
+        println!("{integrator:?} fork: {n} allocations in 600 steps");
+        assert_eq!(n, 0);
     }
 }

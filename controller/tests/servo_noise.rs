@@ -84,3 +84,50 @@ fn bad_noise_parameters_are_rejected() {
         Err(ServoError::InvalidParameter { .. })
     ));
 }
+
+#[test]
+fn tabulated_multisine_equals_the_exact_one_to_rounding() {
+    let a = BandLimitedNoise::new(0.02, [80.0, 200.0], 3).unwrap();
+    // the servo experiment's grid: h/2 = 50 µs over 10 s (200 002 samples)
+    let (grid, horizon) = (5e-5, 10.0);
+    let tb = a.tabulate(grid, horizon).unwrap();
+    assert_eq!(tb.len(), 200_002);
+    // RK4 stage times of the experiment, t_prev + i·h (+ h/2, + h), h = 1e-4, computed as it
+    // computes them, hit the table; the largest difference over the whole horizon is rounding
+    let h = 1e-4;
+    let mut worst: f64 = 0.0;
+    for k in 1..=10_000usize {
+        let t_prev = (k - 1) as f64 * 1e-3;
+        for i in 0..10 {
+            let t = t_prev + i as f64 * h;
+            for tt in [t, t + 0.5 * h, t + h] {
+                worst = worst.max((tb.value(tt) - a.value(tt)).abs());
+            }
+        }
+    }
+    eprintln!("worst |table - exact| = {worst:e} N m (sigma 0.02)");
+    assert!(worst > 0.0, "the table was not used (all values exact)");
+    assert!(worst <= 1e-12, "{worst:e}");
+    // off the grid, before it and past it: the exact value, not an interpolation
+    for t in [1.234_567e-5, 3.000_025_1, -1e-3, 10.5, f64::NAN] {
+        let (x, y) = (tb.value(t), a.value(t));
+        assert!(x == y || (x.is_nan() && y.is_nan()), "t = {t}: {x} vs {y}");
+    }
+    // a table too long is not built; values stay exact
+    let big = a.tabulate(1e-7, 1.0).unwrap();
+    assert!(big.is_empty());
+    assert_eq!(big.value(0.25), a.value(0.25));
+    // bad grid / horizon: typed errors
+    for (g, hz) in [
+        (0.0, 1.0),
+        (-1e-3, 1.0),
+        (f64::NAN, 1.0),
+        (1e-3, -1.0),
+        (1e-3, f64::INFINITY),
+    ] {
+        assert!(
+            matches!(a.tabulate(g, hz), Err(ServoError::InvalidParameter { .. })),
+            "grid {g}, horizon {hz}"
+        );
+    }
+}

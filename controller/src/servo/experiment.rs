@@ -434,11 +434,18 @@ pub fn run(exp: &ServoExperiment) -> Result<ServoRun, ServoError> {
     )?;
     let mut encoder = EncoderNoise::new(exp.encoder_noise_sigma, exp.encoder_noise_seed)?;
     let noise = exp.noise;
+    // RK4 stage times and samples are multiples of h/2: tabulated there (rounding-level equal
+    // to the exact multisine, BandLimitedTable)
+    let vibration = if noise {
+        Some(vibration.tabulate(0.5 * h, exp.duration + dt)?)
+    } else {
+        None
+    };
     let [t0, t1] = exp.disturbance_window;
     let (amp_l, edge) = (exp.load_torque_amplitude, exp.disturbance_edge);
     let static_l = exp.static_load_torque;
     let load_torque = |t: f64| {
-        let v = if noise { vibration.value(t) } else { 0.0 };
+        let v = vibration.as_ref().map_or(0.0, |tb| tb.value(t));
         static_l + amp_l * pulse(t, t0, t1, edge) + v
     };
     // Controller (module docs).

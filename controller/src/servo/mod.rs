@@ -44,7 +44,9 @@ pub use experiment::{
     TruthTrace,
 };
 pub use kalman::{KalmanConfig, KalmanFilter};
-pub use noise::{BandLimitedNoise, EncoderNoise, NOISE_COMPONENTS};
+pub use noise::{
+    BandLimitedNoise, BandLimitedTable, EncoderNoise, MAX_TABLE_SAMPLES, NOISE_COMPONENTS,
+};
 pub use observer_chain::{ChainEstimate, ObserverChain};
 pub use plant::{TwoMassParams, TwoMassPlant, TwoMassState};
 pub use tvg_dob::{TvgDob, TvgDobConfig};

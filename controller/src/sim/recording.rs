@@ -70,13 +70,31 @@ impl Signal {
 }
 
 /// Time vector and per-signal sample matrices (row-major: sample k, joint j at k·n + j).
-/// Capacity is reserved up front, so recording never allocates during a run.
-#[derive(Debug, Clone, PartialEq)]
+/// Capacity is reserved up front, so recording never allocates during a run; a clone keeps
+/// the reserved capacity, so a clone that continues the run (a paired run's fork) does not
+/// allocate either.
+#[derive(Debug, PartialEq)]
 pub struct Recording {
     n: usize,
     t: Vec<f64>,
     data: [Vec<f64>; 11],
     has_estimate: bool,
+}
+
+impl Clone for Recording {
+    fn clone(&self) -> Self {
+        let copy = |v: &Vec<f64>| {
+            let mut c = Vec::with_capacity(v.capacity());
+            c.extend_from_slice(v);
+            c
+        };
+        Recording {
+            n: self.n,
+            t: copy(&self.t),
+            data: std::array::from_fn(|s| copy(&self.data[s])),
+            has_estimate: self.has_estimate,
+        }
+    }
 }
 
 impl Recording {

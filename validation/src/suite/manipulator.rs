@@ -441,6 +441,14 @@ pub fn run(
             push(controller, PAPER, &plan.context_seeds);
         }
     }
+    let clock = std::time::Instant::now();
+    let lap = |part: &mut Part, name: &str, since: &mut f64| {
+        let now = clock.elapsed().as_secs_f64();
+        part.timings
+            .insert(format!("manipulator.{name}"), now - *since);
+        *since = now;
+    };
+    let mut since = 0.0;
     let done = execute_paired(
         sim,
         &groups,
@@ -449,6 +457,7 @@ pub fn run(
         noise_case,
         progress,
     )?;
+    lap(&mut part, "paired_runs", &mut since);
     let robust = match &plan.robustness {
         Some((case, noise, seeds, ctls)) => {
             let jobs: Vec<Job> = ctls
@@ -475,13 +484,17 @@ pub fn run(
         }
         None => Vec::new(),
     };
+    lap(&mut part, "robustness_runs", &mut since);
 
     c2(plan, &done, &mut part)?;
     c3(plan, &done, sim, &mut part)?;
     robustness_section(plan, &robust, short, &mut part)?;
+    lap(&mut part, "analysis", &mut since);
     c8(short, plan, &mut part)?;
+    lap(&mut part, "c8_timing", &mut since);
     figures(sim, plan, &done, &mut part)?;
     metrics_json(plan, &done, &robust, &mut part);
+    lap(&mut part, "figures", &mut since);
     part.components.insert(
         "controller (manipulator closed loop)".into(),
         "available".into(),

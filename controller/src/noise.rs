@@ -17,6 +17,7 @@ use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Number of multisine components per joint of the vibration noise.
 pub const VIBRATION_COMPONENTS: usize = 64;
@@ -93,8 +94,9 @@ pub struct VibrationNoise {
     phase: Vec<[f64; VIBRATION_COMPONENTS]>,
     amp: f64,
     grid_dt: f64,
-    /// table[i * joints + j] = noise of joint j at t = i·grid_dt.
-    table: Vec<f64>,
+    /// table[i * joints + j] = noise of joint j at t = i·grid_dt; shared, not copied, by
+    /// clones (a paired run's forks).
+    table: Arc<[f64]>,
 }
 
 impl VibrationNoise {
@@ -143,18 +145,29 @@ impl VibrationNoise {
         let len = (horizon / grid_dt).ceil() as usize + 2;
         let mut table = vec![0.0; len * joints];
         // Phasor recurrence z_{i+1} = z_i·e^{iωΔ}, re-synchronised exactly every 1024 samples.
+        // Samples outside, components inside: the 64 recurrences are independent, so their
+        // updates vectorise; each entry still sums amp·sin over k = 0, 1, … in order, the same
+        // floating-point operations as one component at a time over the whole table.
+        const K: usize = VIBRATION_COMPONENTS;
         for j in 0..joints {
-            for k in 0..VIBRATION_COMPONENTS {
-                let w = 2.0 * PI * freq[j][k] * grid_dt;
-                let (sw, cw) = w.sin_cos();
-                let (mut s, mut c) = (0.0, 0.0);
-                for i in 0..len {
-                    if i % 1024 == 0 {
-                        (s, c) = (w * i as f64 + phase[j][k]).sin_cos();
+            let (mut w, mut sw, mut cw) = ([0.0; K], [0.0; K], [0.0; K]);
+            for k in 0..K {
+                w[k] = 2.0 * PI * freq[j][k] * grid_dt;
+                (sw[k], cw[k]) = w[k].sin_cos();
+            }
+            let (mut s, mut c) = ([0.0; K], [0.0; K]);
+            for i in 0..len {
+                if i % 1024 == 0 {
+                    for k in 0..K {
+                        (s[k], c[k]) = (w[k] * i as f64 + phase[j][k]).sin_cos();
                     }
-                    table[i * joints + j] += amp * s;
-                    (s, c) = (s * cw + c * sw, c * cw - s * sw);
                 }
+                let mut acc = 0.0;
+                for k in 0..K {
+                    acc += amp * s[k];
+                    (s[k], c[k]) = (s[k] * cw[k] + c[k] * sw[k], c[k] * cw[k] - s[k] * sw[k]);
+                }
+                table[i * joints + j] = acc;
             }
         }
         Ok(VibrationNoise {
@@ -163,7 +176,7 @@ impl VibrationNoise {
             phase,
             amp,
             grid_dt,
-            table,
+            table: table.into(),
         })
     }
 

@@ -81,6 +81,15 @@ impl Window {
 
 /// Checks that `t` is non-empty, finite and strictly increasing.
 pub fn check_time(t: &[f64]) -> Result<()> {
+    // One branch-free pass decides (every metric re-checks the same time vector); only a bad
+    // vector takes the checks below, which name the first offending sample.
+    let mut ok = t.first().is_some_and(|t0| t0.is_finite());
+    for k in 1..t.len() {
+        ok &= (t[k] > t[k - 1]) & t[k].is_finite();
+    }
+    if ok {
+        return Ok(());
+    }
     check_finite("time vector", t)?;
     for k in 1..t.len() {
         if t[k] <= t[k - 1] {
@@ -575,5 +584,43 @@ mod tests {
         assert_eq!(m.chattering, 4.0);
         let ts = m.settling_time_s.unwrap();
         assert!((ts - 0.2 * 50f64.ln()).abs() < 0.011, "{ts}");
+    }
+
+    #[test]
+    fn a_bad_time_vector_is_named_at_its_first_offending_sample() {
+        let t = grid(1000, 1e-3);
+        assert!(check_time(&t).is_ok());
+        assert!(check_time(&t[..1]).is_ok());
+        assert!(matches!(
+            check_time(&[]),
+            Err(ValidationError::EmptySignal { .. })
+        ));
+        for (k, v) in [
+            (0, f64::NAN),
+            (500, f64::INFINITY),
+            (999, f64::NEG_INFINITY),
+        ] {
+            let mut b = t.clone();
+            b[k] = v;
+            b[700] = b[699]; // also not increasing, later: the non-finite sample is named
+            match check_time(&b) {
+                Err(ValidationError::NonFinite { index, .. }) => assert_eq!(index, k),
+                other => panic!("sample {k} = {v}: {other:?}"),
+            }
+        }
+        for k in [1, 400, 999] {
+            let mut b = t.clone();
+            b[k] = b[k - 1]; // equal: not strictly increasing
+            match check_time(&b) {
+                Err(ValidationError::TimeNotIncreasing { index, .. }) => assert_eq!(index, k),
+                other => panic!("repeat at {k}: {other:?}"),
+            }
+            let mut c = t.clone();
+            c[k] = c[k - 1] - 1e-3; // decreasing
+            match check_time(&c) {
+                Err(ValidationError::TimeNotIncreasing { index, .. }) => assert_eq!(index, k),
+                other => panic!("decrease at {k}: {other:?}"),
+            }
+        }
     }
 }

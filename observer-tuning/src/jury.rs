@@ -12,6 +12,11 @@ pub const JURY_MAX_DEGREE: usize = 15;
 /// q(z) = [c₀·p(z) − cₙ·p*(z)]/z of degree n−1 (p* the reversed polynomial); p is stable iff
 /// |cₙ| < |c₀| and q is stable. Roots on the circle count as unstable.
 ///
+/// In f64 the verdict can be wrong when roots crowd near the circle: on the one-knob design's
+/// expanded (54) it answers `false` for most 0 < s < 1 with 1 − s ≤ 1.3e-4 (three poles
+/// near z = 1; measured on 367 350 log-spaced s, `tests/poles.rs`) and for s < 7.9e-18. For
+/// that design use [`jury_stable_s`], exact for every f64 s.
+///
 /// Errors: [`Error::DegeneratePolynomial`] (c₀ = 0, fewer than 2 coefficients or degree above
 /// [`JURY_MAX_DEGREE`]); [`Error::NonFinite`].
 pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {

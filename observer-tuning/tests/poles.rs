@@ -4,7 +4,7 @@
 use bks_observer_tuning::poles::{characteristic_polynomial_54_as_printed, max_pole_distance};
 use bks_observer_tuning::{
     characteristic_polynomial, characteristic_polynomial_54, closed_form_poles, cubic_roots,
-    eigenvalue_poles, jury_stable, polynomial_poles, verify_poles, Gains, C64,
+    eigenvalue_poles, jury_stable, jury_stable_s, polynomial_poles, verify_poles, Gains, C64,
 };
 use proptest::prelude::*;
 
@@ -150,8 +150,19 @@ proptest! {
             // The complex pair has modulus √s.
             prop_assert!((p[1].norm() - s.sqrt()).abs() <= 8.0 * f64::EPSILON);
         }
-        let r = characteristic_polynomial_54(s).unwrap();
-        prop_assert!(jury_stable(&r).unwrap());
+        // Jury's test decided exactly (the factored (54)) holds for every s in (0, 1) ...
+        prop_assert!(jury_stable_s(s).unwrap(), "s = {s}");
+        // ... the table on the expanded (54) only away from s = 1: there the three poles crowd
+        // toward z = 1 and the table's decisive entries, O(1) differences that must resolve
+        // Q(1) = 2(1 − s)², lose their sign to rounding. Measured (2026-12-24, 367 350
+        // log-spaced s with 1.1e-16 ≤ 1 − s < 0.5): the expanded table answers `false` for
+        // 279 411 of them, the largest such 1 − s being 1.30e-4 (found by this property at
+        // s = 0.99989694586, `poles.proptest-regressions`); near s = 0 it fails only below
+        // s = 7.9e-18, outside this range. Hence the margin 1e-3.
+        if 1.0 - s >= 1e-3 {
+            let r = characteristic_polynomial_54(s).unwrap();
+            prop_assert!(jury_stable(&r).unwrap(), "s = {s}");
+        }
     }
 
     #[test]

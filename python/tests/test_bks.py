@@ -386,10 +386,18 @@ def test_simulate_releases_the_gil():
 
     th = threading.Thread(target=ticker)
     th.start()
+    # The call must last long enough to count ticks during it: on a fast VM a 2-s simulation
+    # took 8.8 ms (2026-12-24), so the simulated duration doubles until the call lasts > 20 ms
+    # (within the 200-s recording bound).
+    duration = 2.0
     try:
-        t0 = time.perf_counter()
-        bks.simulate(1, "raw", duration=2.0)
-        t1 = time.perf_counter()
+        while True:
+            t0 = time.perf_counter()
+            bks.simulate(1, "raw", duration=duration)
+            t1 = time.perf_counter()
+            if (t1 - t0) * 1e3 > 20 or duration >= 128.0:
+                break
+            duration *= 2.0
     finally:
         stop.set()
         th.join()

@@ -49,7 +49,7 @@ fn s_from_lambda(c: &mut Criterion) {
 /// of (54), Jury test and discrepancy/radius bookkeeping).
 fn verify_poles_nalgebra(gains: &Gains) -> (f64, f64, bool) {
     let closed = closed_form_poles(gains.s()).unwrap();
-    let eig = eigenvalue_poles_nalgebra(gains);
+    let eig = eigenvalue_poles_nalgebra(gains).unwrap();
     let roots = polynomial_poles(gains);
     let disc = max_pole_distance(&closed, &eig)
         .max(max_pole_distance(&closed, &roots))

@@ -77,6 +77,13 @@ pub enum Error {
         /// The convergence threshold.
         tolerance: f64,
     },
+    /// nalgebra's real Schur iteration (the reference eigenvalue route) did not converge within
+    /// its bound ([`crate::poles::SCHUR_MAX_ITERATIONS`]; unbounded, it can loop forever).
+    #[error("nalgebra's Schur decomposition did not converge in {iterations} iterations (on the matrix or its transpose); allowed: convergence (the kernel route eigenvalue_poles answers)")]
+    SchurNotConverged {
+        /// The iteration bound per attempt.
+        iterations: usize,
+    },
     /// The closed-loop matrix is not stable (spectral radius ≥ 1), so a steady state does not exist.
     #[error("spectral radius = {value} is out of range; allowed: < 1 (a stable observer)")]
     Unstable {

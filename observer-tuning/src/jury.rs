@@ -12,10 +12,14 @@ pub const JURY_MAX_DEGREE: usize = 15;
 /// q(z) = [c₀·p(z) − cₙ·p*(z)]/z of degree n−1 (p* the reversed polynomial); p is stable iff
 /// |cₙ| < |c₀| and q is stable. Roots on the circle count as unstable.
 ///
-/// In f64 the verdict can be wrong when roots crowd near the circle: on the one-knob design's
-/// expanded (54) it answers `false` for most 0 < s < 1 with 1 − s ≤ 1.3e-4 (three poles
-/// near z = 1; measured on 367 350 log-spaced s, `tests/poles.rs`) and for s < 7.9e-18. For
-/// that design use [`jury_stable_s`], exact for every f64 s.
+/// The necessary conditions p(1) > 0 and (−1)ⁿp(−1) > 0 are checked first, and each table
+/// entry c₀c_k − cₙc_{n−k} is formed by Kahan's fused-multiply-add difference of products
+/// (accurate relative to the entry, not to the products). Still, in f64 the verdict is only as
+/// good as the coefficients: on the one-knob design's expanded (54), whose value at z = 1,
+/// −2(1−s)³, sinks below the rounding of its O(1) coefficients as s → 1, it answers `false`
+/// for most 0 < s < 1 with 1 − s ≤ 9.1e-6 (measured on 367 350 log-spaced s; 1.3e-4 before
+/// the difference of products) and for s < 7.9e-18. For that design use [`jury_stable_s`],
+/// exact for every f64 s.
 ///
 /// Errors: [`Error::DegeneratePolynomial`] (c₀ = 0, fewer than 2 coefficients or degree above
 /// [`JURY_MAX_DEGREE`]); [`Error::NonFinite`].
@@ -35,6 +39,25 @@ pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {
             });
         }
     }
+    // Jury's necessary conditions first (sign normalised to c₀ > 0): p(1) > 0 and
+    // (−1)ⁿ·p(−1) > 0. The table implies them in exact arithmetic, but near a root at z = ±1
+    // its decisive entries are differences of O(1) numbers, while p(±1) is a plain sum that
+    // keeps its sign: without them (and with plain products) the table answered `true` for
+    // (α, β, γ) = (1.3725, 5.0e-9, −7.9e-9), where p(1) = 2γ < 0 and ρ = 1.0001076
+    // (tests/jury.rs).
+    // Scaled by the largest |cᵢ| so that the sums cannot overflow.
+    let scale = coeffs.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    let sign = coeffs[0].signum();
+    let (mut at_1, mut at_m1) = (0.0f64, 0.0f64);
+    for (i, &c) in coeffs.iter().enumerate() {
+        let c = c / scale;
+        at_1 += c;
+        // (−1)ⁿ·p(−1) = Σ cᵢ·(−1)^(n−i)·(−1)ⁿ = Σ cᵢ·(−1)ⁱ
+        at_m1 += if i % 2 == 0 { c } else { -c };
+    }
+    if !(sign * at_1 > 0.0 && sign * at_m1 > 0.0) {
+        return Ok(false);
+    }
     let mut buf = [0.0f64; JURY_MAX_DEGREE + 1];
     let mut next = [0.0f64; JURY_MAX_DEGREE + 1];
     buf[..n].copy_from_slice(coeffs);
@@ -47,7 +70,7 @@ pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {
         // q_k = c₀·c_k − c_n·c_{n−k}, k = 0..n−1 (the z⁻¹ drops the vanishing last term).
         let mut scale = 0.0f64;
         for k in 0..len - 1 {
-            next[k] = lead * buf[k] - last * buf[len - 1 - k];
+            next[k] = diff_of_products(lead, buf[k], last, buf[len - 1 - k]);
             scale = scale.max(next[k].abs());
         }
         // Normalise to avoid overflow/underflow through the recursion (does not change roots).
@@ -61,6 +84,17 @@ pub fn jury_stable(coeffs: &[f64]) -> Result<bool> {
         len -= 1;
     }
     Ok(true)
+}
+
+/// a·b − c·d with one rounding error's worth of accuracy relative to the result (Kahan's
+/// algorithm with fused multiply-adds), not relative to a·b: the table's entries near a root on
+/// the circle are such cancelling differences.
+#[inline]
+fn diff_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let w = c * d;
+    let e = (-c).mul_add(d, w);
+    let f = a.mul_add(b, -w);
+    f + e
 }
 
 /// Jury's test for arbitrary dimensionless gains (α, β, γ) with K = [α, β/T, 2γ/T²] (49) on

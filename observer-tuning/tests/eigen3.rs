@@ -102,16 +102,35 @@ fn unit_forward_bound(a: &Matrix3<f64>, z: &[C64; 3]) -> f64 {
     first_order.min(elsner)
 }
 
-fn nalgebra_eigenvalues(a: &Matrix3<f64>) -> [C64; 3] {
-    let e = a.complex_eigenvalues();
-    [e[0], e[1], e[2]]
+/// nalgebra's Schur decomposition with an iteration bound: its unbounded `complex_eigenvalues`
+/// loops forever on some matrices (a stress run of this file hung 7 times in 15 000 runs of
+/// 1024 cases; `nalgebra_hangs_unbounded_on_this_matrix_and_the_bounded_oracle_returns`). A
+/// matrix on which it does not converge is retried transposed (same eigenvalues, another QR
+/// path); `None` if neither converges.
+fn nalgebra_eigenvalues(a: &Matrix3<f64>) -> Option<[C64; 3]> {
+    let run = |m: Matrix3<f64>| {
+        nalgebra::Schur::try_new(m, f64::EPSILON, ORACLE_MAX_ITERATIONS).map(|s| {
+            let e = s.complex_eigenvalues();
+            [e[0], e[1], e[2]]
+        })
+    };
+    run(*a).or_else(|| run(a.transpose()))
 }
+
+/// Iteration bound of the oracle (a converging 3×3 needs a few dozen).
+const ORACLE_MAX_ITERATIONS: usize = 1000;
 
 /// Kernel and oracle on one matrix: the kernel converges, and the two agree within 2·bound.
 fn check(a: &Matrix3<f64>) -> std::result::Result<f64, TestCaseError> {
     let (kernel, steps) = eigenvalues_3x3_with_steps(a)
         .ok_or_else(|| TestCaseError::fail(format!("kernel did not converge on {a}")))?;
-    let oracle = nalgebra_eigenvalues(a);
+    // The oracle failing on both A and Aᵀ is a failure of the oracle, not of the kernel: the
+    // case is skipped (never seen in 15.4 M cases).
+    let Some(oracle) = nalgebra_eigenvalues(a) else {
+        return Err(TestCaseError::reject(
+            "nalgebra did not converge on A or its transpose",
+        ));
+    };
     let tol = 2.0 * forward_bound(a, &oracle);
     let d = matching_distance(&kernel, &oracle);
     prop_assert!(
@@ -228,4 +247,33 @@ fn special_matrices() {
     assert!(eigenvalues_3x3(&bad).is_none());
     bad[(1, 2)] = f64::INFINITY;
     assert!(eigenvalues_3x3(&bad).is_none());
+}
+
+#[test]
+fn nalgebra_hangs_unbounded_on_this_matrix_and_the_bounded_oracle_returns() {
+    // Found by a stress run (2026-12-24): nalgebra 0.34's unbounded Schur iteration never
+    // returned on this matrix (times 2^k for k = 0, ±279, 100, 278, 280); the kernel converges.
+    let bits: [u64; 9] = [
+        0x400468b2b583458d,
+        0xc022099dd446b8ad,
+        0x400a01419f8fdc11,
+        0x3ff4b9a0f91571de,
+        0x3ff7e2d6b72d3b2f,
+        0xbfe0be0d6a0353a2,
+        0x4017bfe20b74b84c,
+        0xc020cb6b1e1ed7e8,
+        0x40149a68072110b7,
+    ];
+    let e: Vec<f64> = bits.iter().map(|&b| f64::from_bits(b)).collect();
+    for k in [0, 279, -279] {
+        let a = Matrix3::from_row_slice(&e) * 2f64.powi(k);
+        // bounded: returns (here None on A itself)
+        assert!(
+            nalgebra::Schur::try_new(a, f64::EPSILON, ORACLE_MAX_ITERATIONS).is_none(),
+            "k = {k}: nalgebra converged on A after all"
+        );
+        // the transposed retry answers, and the kernel agrees with it within the bound
+        assert!(nalgebra_eigenvalues(&a).is_some(), "k = {k}");
+        check(&a).unwrap();
+    }
 }

@@ -73,3 +73,51 @@ proptest! {
         prop_assert_eq!(jury_stable_gains(a, b, c).unwrap(), rho < 1.0, "ρ = {}", rho);
     }
 }
+
+/// Near the double root at z = 1 (β → 0⁺, γ → 0): a stress run (2026-12-24) found the table
+/// answering `true` where p(1) = 2γ < 0 proves a root outside (ρ = 1.0001076, confirmed at 50
+/// digits with mpmath) and `false` for ρ = 0.9999988. On a grid of this corner, the plain table
+/// disagreed with the eigenvalue radius (outside the boundary margin) in 27 107 of 632 161
+/// cases, worst |ρ − 1| = 1.1e-4; with p(±1) checked first and fused differences of products,
+/// in none. This is that grid, coarser.
+#[test]
+fn jury_agrees_with_eigenvalues_near_the_double_root_at_1() {
+    assert!(!jury_stable_gains(1.3725, 5.011872336272715e-9, -7.943282347242789e-9).unwrap());
+    assert!(jury_stable_gains(0.5623, 1e-5, 5.6e-12).unwrap());
+    let dt = 1e-3;
+    let (mut decided, mut stable, mut bad) = (0, 0, Vec::new());
+    for ia in 0..=30 {
+        let a = -0.5 + 3.0 * ia as f64 / 30.0;
+        for ib in 0..=60 {
+            let b = 10f64.powf(-12.0 + 7.0 * ib as f64 / 60.0);
+            for ic in 0..=80 {
+                let e = -16.0 + 8.0 * (ic % 40) as f64 / 40.0;
+                let c = if ic < 40 {
+                    -(10f64.powf(e))
+                } else {
+                    10f64.powf(e)
+                };
+                let k = [a, b / dt, 2.0 * c / (dt * dt)];
+                let rho = eigenvalues_balanced(k, dt)
+                    .iter()
+                    .map(|z| z.norm())
+                    .fold(0.0, f64::max);
+                if (rho - 1.0).abs() <= BOUNDARY_MARGIN {
+                    continue;
+                }
+                decided += 1;
+                stable += usize::from(rho < 1.0);
+                if jury_stable_gains(a, b, c).unwrap() != (rho < 1.0) {
+                    bad.push((a, b, c, rho));
+                }
+            }
+        }
+    }
+    assert!(decided > 50_000 && stable > 1_000 && decided - stable > 1_000);
+    assert!(
+        bad.is_empty(),
+        "{} disagreements, e.g. {:?}",
+        bad.len(),
+        &bad[..bad.len().min(3)]
+    );
+}

@@ -144,7 +144,12 @@ proptest! {
         prop_assume!(s < 1.0);
         let p = closed_form_poles(s).unwrap();
         for z in p {
-            prop_assert!(z.norm() < 1.0, "s = {s}: |{z}| ≥ 1");
+            // Strictly inside wherever f64 can say so: the pair's computed modulus is √s within
+            // 8ε (below), so within 16ε of s = 1 it may round to 1.0 (it does at
+            // s = 1 − 3·2⁻⁵³: `poles_in_the_last_ulps_below_s_1`).
+            if 1.0 - s > 16.0 * f64::EPSILON {
+                prop_assert!(z.norm() < 1.0, "s = {s}: |{z}| ≥ 1");
+            }
         }
         if s > 7.0 - 4.0 * 3f64.sqrt() + 1e-6 {
             // The complex pair has modulus √s.
@@ -152,14 +157,14 @@ proptest! {
         }
         // Jury's test decided exactly (the factored (54)) holds for every s in (0, 1) ...
         prop_assert!(jury_stable_s(s).unwrap(), "s = {s}");
-        // ... the table on the expanded (54) only away from s = 1: there the three poles crowd
-        // toward z = 1 and the table's decisive entries, O(1) differences that must resolve
-        // Q(1) = 2(1 − s)², lose their sign to rounding. Measured (2026-12-24, 367 350
-        // log-spaced s with 1.1e-16 ≤ 1 − s < 0.5): the expanded table answers `false` for
-        // 279 411 of them, the largest such 1 − s being 1.30e-4 (found by this property at
-        // s = 0.99989694586, `poles.proptest-regressions`); near s = 0 it fails only below
-        // s = 7.9e-18, outside this range. Hence the margin 1e-3.
-        if 1.0 - s >= 1e-3 {
+        // ... the table on the expanded (54) only away from s = 1: there its value at z = 1,
+        // −2(1 − s)³, sinks below the rounding of the O(1) coefficients and the table loses
+        // its sign. Measured (2026-12-24, 367 350 log-spaced s with 1.1e-16 ≤ 1 − s < 0.5):
+        // the table answers `false` for 251 049 of them, the largest such 1 − s being 9.1e-6
+        // (1.30e-4 before its entries used a fused difference of products; this property
+        // found s = 0.99989694586, kept in `poles.proptest-regressions`); near s = 0 it fails
+        // only below s = 7.9e-18, outside this range. Hence the margin 1e-4.
+        if 1.0 - s >= 1e-4 {
             let r = characteristic_polynomial_54(s).unwrap();
             prop_assert!(jury_stable(&r).unwrap(), "s = {s}");
         }
@@ -185,5 +190,25 @@ fn stability_boundary_points() {
             "s = {s}: {p:?}"
         );
         assert!(!jury_stable(&characteristic_polynomial_54(s).unwrap()).unwrap());
+    }
+}
+
+#[test]
+fn poles_in_the_last_ulps_below_s_1() {
+    // s = 1 − k·2⁻⁵³: the real pole is s itself (< 1), and the pair's computed modulus is √s
+    // to within 8ε, which may round to 1.0 (k = 3 does: found by a stress run, 2026-12-24) but
+    // never exceeds it; the exact factored Jury test says stable for each.
+    for k in 1..=32u32 {
+        let s = 1.0 - k as f64 * 2f64.powi(-53);
+        let p = closed_form_poles(s).unwrap();
+        assert!(p[0].norm() < 1.0, "k = {k}: {p:?}");
+        for z in &p[1..] {
+            assert!(
+                (z.norm() - s.sqrt()).abs() <= 8.0 * f64::EPSILON,
+                "k = {k}: {z}"
+            );
+            assert!(z.norm() <= 1.0, "k = {k}: {z}");
+        }
+        assert!(jury_stable_s(s).unwrap(), "k = {k}");
     }
 }

@@ -86,6 +86,37 @@ impl Default for NoiseSpec {
     }
 }
 
+/// The multisine Σ_k amp·sin(w_k·i + φ_k) on samples i = 0, 1, …, written to
+/// `out[i·stride]` for every i with i·stride < out.len() (w_k = ω_k·Δ: the angle per sample).
+/// Each component follows the phasor recurrence z_{i+1} = z_i·e^{i·w_k}, re-synchronised
+/// exactly every 1024 samples; samples outside, components inside, so the K recurrences are
+/// independent and vectorise, and each entry sums its terms over k = 0, 1, … in order. The
+/// tables of [`VibrationNoise`] and of the servo's `BandLimitedNoise::tabulate` (SPEC §4).
+pub(crate) fn tabulate_multisine<const K: usize>(
+    w: &[f64; K],
+    phase: &[f64; K],
+    amp: f64,
+    out: &mut [f64],
+    stride: usize,
+) {
+    let sc = w.map(f64::sin_cos);
+    let (sw, cw) = (sc.map(|x| x.0), sc.map(|x| x.1));
+    let (mut s, mut c) = ([0.0; K], [0.0; K]);
+    for (i, v) in out.iter_mut().step_by(stride).enumerate() {
+        if i % 1024 == 0 {
+            for k in 0..K {
+                (s[k], c[k]) = (w[k] * i as f64 + phase[k]).sin_cos();
+            }
+        }
+        let mut acc = 0.0;
+        for k in 0..K {
+            acc += amp * s[k];
+            (s[k], c[k]) = (s[k] * cw[k] + c[k] * sw[k], c[k] * cw[k] - s[k] * sw[k]);
+        }
+        *v = acc;
+    }
+}
+
 /// The vibration torque noise (module docs): a seeded multisine, tabulated for speed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct VibrationNoise {
@@ -144,31 +175,9 @@ impl VibrationNoise {
         let amp = spec.vibration_sigma * (2.0 / VIBRATION_COMPONENTS as f64).sqrt();
         let len = (horizon / grid_dt).ceil() as usize + 2;
         let mut table = vec![0.0; len * joints];
-        // Phasor recurrence z_{i+1} = z_i·e^{iωΔ}, re-synchronised exactly every 1024 samples.
-        // Samples outside, components inside: the 64 recurrences are independent, so their
-        // updates vectorise; each entry still sums amp·sin over k = 0, 1, … in order, the same
-        // floating-point operations as one component at a time over the whole table.
-        const K: usize = VIBRATION_COMPONENTS;
         for j in 0..joints {
-            let (mut w, mut sw, mut cw) = ([0.0; K], [0.0; K], [0.0; K]);
-            for k in 0..K {
-                w[k] = 2.0 * PI * freq[j][k] * grid_dt;
-                (sw[k], cw[k]) = w[k].sin_cos();
-            }
-            let (mut s, mut c) = ([0.0; K], [0.0; K]);
-            for i in 0..len {
-                if i % 1024 == 0 {
-                    for k in 0..K {
-                        (s[k], c[k]) = (w[k] * i as f64 + phase[j][k]).sin_cos();
-                    }
-                }
-                let mut acc = 0.0;
-                for k in 0..K {
-                    acc += amp * s[k];
-                    (s[k], c[k]) = (s[k] * cw[k] + c[k] * sw[k], c[k] * cw[k] - s[k] * sw[k]);
-                }
-                table[i * joints + j] = acc;
-            }
+            let w = freq[j].map(|f| 2.0 * PI * f * grid_dt);
+            tabulate_multisine(&w, &phase[j], amp, &mut table[j..], joints);
         }
         Ok(VibrationNoise {
             joints,

@@ -129,7 +129,7 @@ pub fn eigenvalue_poles(gains: &Gains) -> [C64; 3] {
 pub fn eigenvalues_balanced(k: [f64; 3], dt: f64) -> [C64; 3] {
     let b = balanced_transition_matrix(k, dt);
     eigenvalues_3x3(&b)
-        .or_else(|| nalgebra_eigenvalues(&b))
+        .or_else(|| eigenvalues_3x3_nalgebra(&b).ok())
         .unwrap_or_else(|| {
             // det(zI − (I−KH)F) in the dimensionless gains α = k₁, β = k₂T, γ = k₃T²/2 (49)
             characteristic_polynomial(k[0], k[1] * dt, 0.5 * k[2] * dt * dt)
@@ -158,19 +158,26 @@ pub fn eigenvalue_poles_nalgebra(gains: &Gains) -> Result<[C64; 3]> {
 ///
 /// Errors: [`Error::SchurNotConverged`].
 pub fn eigenvalues_balanced_nalgebra(k: [f64; 3], dt: f64) -> Result<[C64; 3]> {
-    nalgebra_eigenvalues(&balanced_transition_matrix(k, dt)).ok_or(Error::SchurNotConverged {
-        iterations: SCHUR_MAX_ITERATIONS,
-    })
+    eigenvalues_3x3_nalgebra(&balanced_transition_matrix(k, dt))
 }
 
-fn nalgebra_eigenvalues(b: &Matrix3<f64>) -> Option<[C64; 3]> {
+/// The eigenvalues of any real 3×3 by nalgebra's bounded Schur route (the engine of
+/// [`eigenvalue_poles_nalgebra`]; the oracle of `tests/eigen3.rs`): `Schur::try_new` with at
+/// most [`SCHUR_MAX_ITERATIONS`], retried on the transpose if it does not converge.
+///
+/// Errors: [`Error::SchurNotConverged`] if neither attempt converges.
+pub fn eigenvalues_3x3_nalgebra(m: &Matrix3<f64>) -> Result<[C64; 3]> {
     let run = |m: Matrix3<f64>| {
         nalgebra::Schur::try_new(m, f64::EPSILON, SCHUR_MAX_ITERATIONS).map(|s| {
             let e = s.complex_eigenvalues();
             [e[0], e[1], e[2]]
         })
     };
-    run(*b).or_else(|| run(b.transpose()))
+    run(*m)
+        .or_else(|| run(m.transpose()))
+        .ok_or(Error::SchurNotConverged {
+            iterations: SCHUR_MAX_ITERATIONS,
+        })
 }
 
 /// Roots of a real cubic c₀z³ + c₁z² + c₂z + c₃ (descending powers, c₀ ≠ 0), the "roots of
@@ -405,69 +412,5 @@ pub fn verify_poles(gains: &Gains) -> PoleVerification {
         max_discrepancy: disc,
         spectral_radius: radius,
         jury_stable: crate::jury::jury_stable_s(gains.s()).unwrap_or(false),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A matrix on which nalgebra 0.34's unbounded Schur iteration never returns (found by a
-    /// stress run of `tests/eigen3.rs`, 2026-12-24).
-    fn hang_matrix() -> Matrix3<f64> {
-        let bits: [u64; 9] = [
-            0x400468b2b583458d,
-            0xc022099dd446b8ad,
-            0x400a01419f8fdc11,
-            0x3ff4b9a0f91571de,
-            0x3ff7e2d6b72d3b2f,
-            0xbfe0be0d6a0353a2,
-            0x4017bfe20b74b84c,
-            0xc020cb6b1e1ed7e8,
-            0x40149a68072110b7,
-        ];
-        Matrix3::from_iterator(bits.iter().map(|&b| f64::from_bits(b))).transpose()
-    }
-
-    #[test]
-    fn the_nalgebra_route_is_bounded_and_retries_the_transpose() {
-        let a = hang_matrix();
-        assert!(nalgebra::Schur::try_new(a, f64::EPSILON, SCHUR_MAX_ITERATIONS).is_none());
-        let e = nalgebra_eigenvalues(&a).expect("the transpose converges");
-        // the same eigenvalues as the crate's kernel, to rounding
-        let k = eigenvalues_3x3(&a).unwrap();
-        assert!(max_pole_distance(&e, &k) < 1e-12, "{e:?} vs {k:?}");
-    }
-
-    #[test]
-    fn every_eigenvalue_route_returns_on_non_finite_gains() {
-        for k in [[f64::NAN, 0.1, 0.01], [0.5, f64::INFINITY, 0.0]] {
-            let p = eigenvalues_balanced(k, 1e-3);
-            assert!(
-                p.iter().all(|z| !z.re.is_finite() || !z.im.is_finite()),
-                "{p:?}"
-            );
-            // bounded: it returns, with the typed error or with non-finite poles
-            match eigenvalues_balanced_nalgebra(k, 1e-3) {
-                Err(Error::SchurNotConverged { iterations }) => {
-                    assert_eq!(iterations, SCHUR_MAX_ITERATIONS)
-                }
-                Ok(p) => assert!(p.iter().any(|z| !z.re.is_finite() || !z.im.is_finite())),
-                Err(e) => panic!("{e}"),
-            }
-        }
-    }
-
-    #[test]
-    fn the_nalgebra_route_agrees_with_the_kernel_on_the_design_range() {
-        let mut worst: f64 = 0.0;
-        for i in 1..1000 {
-            let g = Gains::from_s(i as f64 / 1000.0, 1e-3).unwrap();
-            let n = eigenvalue_poles_nalgebra(&g).unwrap();
-            let k = eigenvalue_poles(&g);
-            worst = worst.max(max_pole_distance(&n, &k));
-        }
-        eprintln!("worst kernel vs nalgebra distance on s = 0.001 … 0.999: {worst:e}");
-        assert!(worst < 1e-11, "{worst:e}"); // measured 1.2e-13 (2026-12-24)
     }
 }

@@ -4,7 +4,14 @@
 #![allow(clippy::needless_range_loop)] // index loops over fixed 3×3 arrays read clearer
 
 use bks_observer_tuning::eigen3::{eigenvalues_3x3, eigenvalues_3x3_with_steps};
-use bks_observer_tuning::{balanced_transition_matrix, closed_form_poles, Gains, C64};
+use bks_observer_tuning::poles::{
+    eigenvalues_3x3_nalgebra, eigenvalues_balanced, eigenvalues_balanced_nalgebra,
+    max_pole_distance, SCHUR_MAX_ITERATIONS,
+};
+use bks_observer_tuning::{
+    balanced_transition_matrix, closed_form_poles, eigenvalue_poles, eigenvalue_poles_nalgebra,
+    Error, Gains, C64,
+};
 use nalgebra::Matrix3;
 use proptest::prelude::*;
 
@@ -102,23 +109,14 @@ fn unit_forward_bound(a: &Matrix3<f64>, z: &[C64; 3]) -> f64 {
     first_order.min(elsner)
 }
 
-/// nalgebra's Schur decomposition with an iteration bound: its unbounded `complex_eigenvalues`
-/// loops forever on some matrices (a stress run of this file hung 7 times in 15 000 runs of
-/// 1024 cases; `nalgebra_hangs_unbounded_on_this_matrix_and_the_bounded_oracle_returns`). A
-/// matrix on which it does not converge is retried transposed (same eigenvalues, another QR
-/// path); `None` if neither converges.
+/// The oracle: nalgebra's Schur decomposition by the crate's bounded route
+/// (`eigenvalues_3x3_nalgebra`: nalgebra's unbounded `complex_eigenvalues` loops forever on
+/// some matrices — a stress run of this file hung 7 times in 15 000 runs of 1024 cases,
+/// `nalgebra_hangs_unbounded_on_this_matrix_and_the_bounded_oracle_returns` — so it is bounded
+/// and retried on the transpose).
 fn nalgebra_eigenvalues(a: &Matrix3<f64>) -> Option<[C64; 3]> {
-    let run = |m: Matrix3<f64>| {
-        nalgebra::Schur::try_new(m, f64::EPSILON, ORACLE_MAX_ITERATIONS).map(|s| {
-            let e = s.complex_eigenvalues();
-            [e[0], e[1], e[2]]
-        })
-    };
-    run(*a).or_else(|| run(a.transpose()))
+    eigenvalues_3x3_nalgebra(a).ok()
 }
-
-/// Iteration bound of the oracle (a converging 3×3 needs a few dozen).
-const ORACLE_MAX_ITERATIONS: usize = 1000;
 
 /// Kernel and oracle on one matrix: the kernel converges, and the two agree within 2·bound.
 fn check(a: &Matrix3<f64>) -> std::result::Result<f64, TestCaseError> {
@@ -269,11 +267,50 @@ fn nalgebra_hangs_unbounded_on_this_matrix_and_the_bounded_oracle_returns() {
         let a = Matrix3::from_row_slice(&e) * 2f64.powi(k);
         // bounded: returns (here None on A itself)
         assert!(
-            nalgebra::Schur::try_new(a, f64::EPSILON, ORACLE_MAX_ITERATIONS).is_none(),
+            nalgebra::Schur::try_new(a, f64::EPSILON, SCHUR_MAX_ITERATIONS).is_none(),
             "k = {k}: nalgebra converged on A after all"
         );
         // the transposed retry answers, and the kernel agrees with it within the bound
-        assert!(nalgebra_eigenvalues(&a).is_some(), "k = {k}");
+        let e = eigenvalues_3x3_nalgebra(&a).expect("the transpose converges");
         check(&a).unwrap();
+        if k == 0 {
+            let kernel = eigenvalues_3x3(&a).unwrap();
+            assert!(
+                max_pole_distance(&e, &kernel) < 1e-12,
+                "{e:?} vs {kernel:?}"
+            );
+        }
     }
+}
+
+#[test]
+fn every_eigenvalue_route_returns_on_non_finite_gains() {
+    for k in [[f64::NAN, 0.1, 0.01], [0.5, f64::INFINITY, 0.0]] {
+        let p = eigenvalues_balanced(k, 1e-3);
+        assert!(
+            p.iter().all(|z| !z.re.is_finite() || !z.im.is_finite()),
+            "{p:?}"
+        );
+        // bounded: it returns, with the typed error or with non-finite poles
+        match eigenvalues_balanced_nalgebra(k, 1e-3) {
+            Err(Error::SchurNotConverged { iterations }) => {
+                assert_eq!(iterations, SCHUR_MAX_ITERATIONS)
+            }
+            Ok(p) => assert!(p.iter().any(|z| !z.re.is_finite() || !z.im.is_finite())),
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
+
+#[test]
+fn the_nalgebra_route_agrees_with_the_kernel_on_the_design_range() {
+    let mut worst: f64 = 0.0;
+    for i in 1..1000 {
+        let g = Gains::from_s(i as f64 / 1000.0, 1e-3).unwrap();
+        let n = eigenvalue_poles_nalgebra(&g).unwrap();
+        let k = eigenvalue_poles(&g);
+        worst = worst.max(max_pole_distance(&n, &k));
+    }
+    eprintln!("worst kernel vs nalgebra distance on s = 0.001 … 0.999: {worst:e}");
+    assert!(worst < 1e-11, "{worst:e}"); // measured 1.2e-13 (2026-12-24)
 }
